@@ -106,6 +106,23 @@ pub fn parse<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T
     })
 }
 
+/// Deserializes a parsed TOML table of the file `file` (unknown fields are refused as in
+/// [`parse`]).
+///
+/// # Errors
+/// [`FileError::Parse`] with the deserializer's message (it names the field).
+pub fn from_table<T: serde::de::DeserializeOwned>(
+    table: toml::Table,
+    file: &str,
+) -> Result<T, FileError> {
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| FileError::Parse {
+            file: file.to_owned(),
+            message: e.to_string().trim_end().to_owned(),
+        })
+}
+
 /// Checks the fields of one file.
 #[derive(Clone, Copy, Debug)]
 pub struct Checker<'a> {

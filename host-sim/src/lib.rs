@@ -121,6 +121,7 @@
 pub mod actuators;
 pub mod analysis;
 pub mod calibrate;
+pub mod campaign;
 pub mod cli;
 pub mod decode;
 pub mod design;

@@ -9,6 +9,7 @@ mod calibrate;
 mod design;
 mod list;
 mod run;
+mod sweep;
 
 use crate::link::Kind;
 use clap::{Args, Parser, Subcommand};
@@ -40,6 +41,62 @@ pub enum Command {
     /// yaw model, J, η, Ω and the recommended heading gains (seed 000), Gv and Gh (seed 003),
     /// C, x_r/x_AC and the critical rudder (seed 002), the normalised turning model's figures.
     Design(DesignArgs),
+    /// Fly a Monte Carlo campaign (`campaigns/*.toml`): every run in parallel, or one shard
+    /// (`--shard i/N`); `sweep merge <dirs...>` joins shards. Writes the results table, the
+    /// summary and the plots.
+    Sweep(SweepArgs),
+}
+
+/// `host-sim sweep`.
+#[derive(Debug, Clone, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    /// `merge`: join shard directories.
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+    /// The campaign file.
+    pub campaign: Option<PathBuf>,
+    /// Output directory (default: `target/host-sim/campaigns/<campaign>`, a shard's in
+    /// `shard-<i>-of-<N>/` under it).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Per-run files: `none`, `summary` (`runs/<i>.summary.json`) or `full` (also the CSV
+    /// log of every tick, `runs/<i>.csv`).
+    #[arg(long, value_enum, default_value = "summary")]
+    pub log: crate::campaign::sweep::LogLevel,
+    /// Only shard `i` of `N` (0-based): runs ⌊i·R/N⌋ .. ⌊(i+1)·R/N⌋.
+    #[arg(long, value_name = "i/N")]
+    pub shard: Option<String>,
+    /// Worker threads (default: one per core).
+    #[arg(long, short)]
+    pub jobs: Option<usize>,
+    /// Skip the plots.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Print nothing but errors (and no progress bar).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `host-sim sweep` subcommands.
+#[derive(Debug, Clone, Subcommand)]
+pub enum SweepCommand {
+    /// Join the shard directories of one campaign into its table, summary and plots.
+    Merge(MergeArgs),
+}
+
+/// `host-sim sweep merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// The shard directories (each with its results.csv and summary.json).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory (default: the campaign's).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Skip the plots.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// `host-sim design`.
@@ -218,6 +275,16 @@ pub struct RunArgs {
     /// The flight computer.
     #[command(flatten)]
     pub link: LinkArgs,
+    /// Override a value of the scenario (`environment.waves.seed=3`) or, after `vehicle.`,
+    /// of its vehicle file (`vehicle.mass.mass=31.0`); repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Replay one run of a campaign file (with `--index`): its scenario and inputs.
+    #[arg(long, requires = "index", conflicts_with = "scenario")]
+    pub campaign: Option<PathBuf>,
+    /// The run of `--campaign` to replay.
+    #[arg(long, requires = "campaign")]
+    pub index: Option<u64>,
 }
 
 /// `host-sim list`.
@@ -240,6 +307,7 @@ pub fn main(cli: Cli) -> anyhow::Result<()> {
         Command::Decode(args) => decode(&args),
         Command::Calibrate(args) => calibrate::run(&args),
         Command::Design(args) => design::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
     }
 }
 

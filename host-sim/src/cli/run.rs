@@ -296,13 +296,46 @@ fn stop_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
     Ok(stop)
 }
 
-pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
+/// The scenario `args` name, its `--set` overrides applied (checked key by key), or the
+/// run of `--campaign` at `--index`; and the name of its output files.
+fn load(args: &RunArgs) -> anyhow::Result<(Scenario, String)> {
+    use crate::campaign::overrides::Override;
+    let overrides: Vec<Override> = args
+        .set
+        .iter()
+        .map(|s| Override::parse(s).map_err(|e| anyhow::anyhow!("--set {e}")))
+        .collect::<anyhow::Result<_>>()?;
+    if let (Some(file), Some(index)) = (&args.campaign, args.index) {
+        let campaign = crate::campaign::Campaign::from_file(file)?;
+        if index >= campaign.runs {
+            anyhow::bail!(
+                "--index {index}: {} has runs 0..{}",
+                file.display(),
+                campaign.runs
+            );
+        }
+        for o in &overrides {
+            campaign.sources.check_key(&o.key, &o.value, false)?;
+        }
+        let scenario = campaign.scenario_with(index, &overrides)?;
+        return Ok((scenario, format!("{}_run{index}", campaign.stem())));
+    }
     let path = resolve_scenario(&args.scenario);
-    let scenario = Scenario::from_file(&path)?;
+    if overrides.is_empty() {
+        return Ok((Scenario::from_file(&path)?, stem(&path)));
+    }
+    let sources = crate::campaign::sources::Sources::load(&path)?;
+    for o in &overrides {
+        sources.check_key(&o.key, &o.value, false)?;
+    }
+    Ok((sources.scenario(&overrides, &[])?, stem(&path)))
+}
+
+pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
+    let (scenario, name) = load(args)?;
     for warning in &scenario.warnings {
         eprintln!("warning: {warning}");
     }
-    let name = stem(&path);
     let dir = args
         .out
         .clone()

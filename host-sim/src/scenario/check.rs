@@ -22,12 +22,20 @@ use std::path::Path;
 /// Most plant steps per control tick.
 const MAX_SUBSTEPS: f64 = 1e6;
 
-pub(super) fn scenario(raw: ScenarioFile, path: &Path) -> Result<Scenario, FileError> {
+pub(super) fn scenario(
+    raw: ScenarioFile,
+    path: &Path,
+    vehicle: Option<toml::Table>,
+) -> Result<Scenario, FileError> {
     let file = path.display().to_string();
     let c = Checker::new(&file);
     let base = path.parent().unwrap_or_else(|| Path::new("."));
     let vehicle_path = base.join(&raw.vehicle);
-    let vehicle = Vehicle::from_toml_file(&vehicle_path).map_err(|source| FileError::Named {
+    let vehicle = match vehicle {
+        None => Vehicle::from_toml_file(&vehicle_path),
+        Some(table) => Vehicle::from_toml_table(table, &vehicle_path),
+    };
+    let vehicle = vehicle.map_err(|source| FileError::Named {
         file: file.clone(),
         field: "vehicle".to_owned(),
         source: Box::new(source),

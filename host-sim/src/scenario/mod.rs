@@ -146,7 +146,19 @@ impl Scenario {
     /// the relative vehicle path.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, FileError> {
         let raw: file::ScenarioFile = input::parse(text, &path.display().to_string())?;
-        check::scenario(raw, path)
+        check::scenario(raw, path, None)
+    }
+
+    /// Checks a scenario given as parsed TOML, with its vehicle file's TOML (both possibly
+    /// edited: [`crate::campaign::overrides`]); `path` names the scenario in errors and is
+    /// the base of its `vehicle` path, which names the vehicle in errors.
+    pub fn from_tables(
+        scenario: toml::Table,
+        path: &Path,
+        vehicle: toml::Table,
+    ) -> Result<Self, FileError> {
+        let raw: file::ScenarioFile = input::from_table(scenario, &path.display().to_string())?;
+        check::scenario(raw, path, Some(vehicle))
     }
 
     /// Simulated duration, s.

@@ -319,6 +319,16 @@ impl Vehicle {
         Ok(v)
     }
 
+    /// Validates a vehicle file given as parsed TOML (possibly edited:
+    /// [`crate::campaign::overrides`]); `path` names it in errors and in [`Vehicle::source`].
+    pub fn from_toml_table(table: toml::Table, path: &Path) -> Result<Self, FileError> {
+        let name = path.display().to_string();
+        let raw: VehicleFile = input::from_table(table, &name)?;
+        let mut v = raw.validate(&name)?;
+        v.source = Some(path.to_path_buf());
+        Ok(v)
+    }
+
     /// Parses and validates vehicle TOML; `file` is the name used in error messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self, FileError> {
         let raw: VehicleFile = input::parse(text, file)?;
