@@ -60,6 +60,11 @@ const STAGES: &[Stage] = &[
         run: |repo| cargo(repo, &["test", "--workspace"]),
     },
     Stage {
+        name: "slurm",
+        what: "a single-node Slurm (slurm-wlm, munge): campaign job array + merge = one-process table",
+        run: slurm,
+    },
+    Stage {
         name: "exhaustive",
         what: "every 3-bit flip of every frame kind through the decoder (release, --ignored)",
         run: |repo| {
@@ -172,6 +177,21 @@ pub fn run(repo: &Repo) -> Result<ExitCode> {
 fn cargo(repo: &Repo, args: &[&str]) -> Result<()> {
     let sh = repo.shell()?;
     cmd!(sh, "cargo {args...}").run()?;
+    Ok(())
+}
+
+/// Installs Slurm (this stage only), then host-sim's Slurm test starts a single-node cluster,
+/// submits the campaign's job array and merge job, and compares the merged table with the
+/// one-process table.
+fn slurm(repo: &Repo) -> Result<()> {
+    setup::ensure_slurm()?;
+    let sh = repo.shell()?;
+    let _required = sh.push_env("AUV_SLURM", "1");
+    cmd!(
+        sh,
+        "cargo test -p host-sim --test campaign_slurm -- --nocapture --test-threads 1"
+    )
+    .run()?;
     Ok(())
 }
 

@@ -13,6 +13,7 @@
 //! | virtme-ng python-can | `vng`; an independent Python bus peer | pip |
 //! | defmt-print 1.2.0 | decodes the MCU's defmt log | cargo install into target/tools |
 //! | cargo-mutants 27.1.0 | mutation testing of the flight code (`cargo xtask mutants`) | cargo install into target/tools |
+//! | slurm-wlm munge | a single-node Slurm for the campaign job array (the `slurm` stage only: [`ensure_slurm`]) | apt, no recommends |
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -54,6 +55,16 @@ pub struct Tools {
     pub vng: PathBuf,
     /// The Python interpreter that imports `can` (python-can).
     pub python: PathBuf,
+}
+
+/// Slurm's controller and node daemons, its client commands and munge (the `slurm` stage).
+const APT_SLURM: &[&str] = &["slurm-wlm", "munge"];
+
+/// Installs Slurm and munge if missing (only the `slurm` stage needs them).
+pub fn ensure_slurm() -> Result<()> {
+    let mut apt = Apt::default();
+    apt.require(APT_SLURM, AptSource::NoRecommends);
+    apt.install()
 }
 
 /// Detects everything and installs what is missing.
