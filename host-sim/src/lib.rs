@@ -115,6 +115,14 @@
 //! Out come the CSV log ([`log`], every tick, lossless floats, no wall clock), the summary
 //! with the manoeuvring figures ([`analysis`], also as JSON) and SVG/PNG plots ([`plot`]).
 //! See `benches/closed_loop.rs` for the closed-loop cost.
+//!
+//! ## Campaigns
+//! `host-sim sweep <campaign.toml>` ([`campaign`]) flies a scenario many times with varied
+//! inputs (distributions or grids over any scenario or vehicle key), on every core, and
+//! writes one results table, a summary with percentiles, failures and the worst runs, and
+//! plots; `--shard i/N` and `sweep merge` split it across machines (Slurm scripts in
+//! `campaigns/slurm/`), `run --campaign c.toml --index i` replays one run and `run --set
+//! key=value` overrides one value. `docs/campaigns.md` has the file format.
 
 #![warn(missing_docs)]
 
