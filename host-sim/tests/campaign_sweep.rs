@@ -287,3 +287,48 @@ fn a_set_override_changes_the_run_it_names() {
     assert_ne!(base, run(&["--set", "vehicle.mass.mass=31.5"]));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn the_log_level_decides_the_per_run_files_and_the_plots_are_drawn() {
+    let campaign = Campaign::from_file(&small()).unwrap_or_else(|e| panic!("{}", e.chain()));
+    let first = Some(Shard { index: 0, count: 7 });
+    let none = temp("log-none");
+    sweep::sweep(&campaign, &options(&none, 2, None)).unwrap();
+    assert!(
+        !none.join("runs").exists(),
+        "--log none writes no per-run file"
+    );
+    let full = temp("log-full");
+    let o = Options {
+        log: LogLevel::Full,
+        plots: true,
+        ..options(&full, 1, first)
+    };
+    sweep::sweep(&campaign, &o).unwrap();
+    // 6 s at 100 Hz: the header and 600 ticks; the run's summary beside it.
+    assert_eq!(read(&full.join("runs/0.csv")).lines().count(), 601);
+    assert!(read(&full.join("runs/0.summary.json")).contains("depth_error_rms_m"));
+    for plot in ["figures.svg", "scatter.svg"] {
+        let svg = read(&full.join(plot));
+        assert!(svg.contains("<svg"), "{plot}");
+    }
+    assert!(read(&full.join("figures.svg")).contains("depth_error_rms_m"));
+    assert!(read(&full.join("scatter.svg")).contains("environment.waves.significant_height"));
+    assert!(full.join("figures.png").exists() && full.join("scatter.png").exists());
+    // Nothing is left under a temporary name.
+    let temps: Vec<String> = std::fs::read_dir(&full)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(temps.is_empty(), "{temps:?}");
+    // A one-process sweep's directory is no shard.
+    let e = sweep::merge(&[none.clone()], None, false).unwrap_err();
+    assert!(
+        format!("{e:#}").contains("is not a shard's directory"),
+        "{e:#}"
+    );
+    let _ = std::fs::remove_dir_all(&none);
+    let _ = std::fs::remove_dir_all(&full);
+}

@@ -283,6 +283,13 @@ fn read_shard(dir: &Path) -> anyhow::Result<ShardDir> {
             .with_context(|| format!("{}: no `{name}`", path.display()))
     };
     let shard = &summary["shard"];
+    if shard.is_null() {
+        bail!(
+            "{} is not a shard's directory (its summary has no `shard`: a sweep without \
+             --shard needs no merge)",
+            dir.display()
+        );
+    }
     let shard = Shard {
         index: field(&shard["index"], "shard.index")?,
         count: field(&shard["count"], "shard.count")?,
