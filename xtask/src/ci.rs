@@ -12,7 +12,7 @@ use xshell::cmd;
 
 use crate::process;
 use crate::repo::Repo;
-use crate::{hil, layers, mcu, mcu_loop, mutants, setup};
+use crate::{board, hil, layers, mcu, mcu_loop, mutants, setup};
 
 /// One stage: a name and what it runs.
 struct Stage {
@@ -29,7 +29,7 @@ const STAGES: &[Stage] = &[
     },
     Stage {
         name: "fmt",
-        what: "cargo fmt --all --check (root workspace and firmware/mps2-an386)",
+        what: "cargo fmt --all --check (root workspace, firmware/mps2-an386, firmware/stm32g474)",
         run: fmt,
     },
     Stage {
@@ -107,6 +107,11 @@ const STAGES: &[Stage] = &[
         name: "mcu-loop",
         what: "the node image flies every scenario under QEMU, bit-identical to in-process",
         run: |repo| mcu_loop::run(repo, false),
+    },
+    Stage {
+        name: "board",
+        what: "STM32G474 board image: build, flash/RAM budgets, ci/expected/board/sizes.txt",
+        run: |repo| board::check(repo, false),
     },
     Stage {
         name: "hil-vcan",
@@ -203,11 +208,14 @@ fn doc(repo: &Repo) -> Result<()> {
     Ok(())
 }
 
-/// The root workspace, then the MCU workspace (not a member, so `--all` does not reach it).
+/// The root workspace, then the MCU and board workspaces (not members, so `--all` does not
+/// reach them).
 fn fmt(repo: &Repo) -> Result<()> {
     let sh = repo.shell()?;
     cmd!(sh, "cargo fmt --all --check").run()?;
-    let manifest = repo.mcu_dir().join("Cargo.toml");
-    cmd!(sh, "cargo fmt --check --manifest-path {manifest}").run()?;
+    for dir in [repo.mcu_dir(), repo.board_dir()] {
+        let manifest = dir.join("Cargo.toml");
+        cmd!(sh, "cargo fmt --check --manifest-path {manifest}").run()?;
+    }
     Ok(())
 }

@@ -36,6 +36,11 @@ const RULES: &[(&str, &[&str], &str)] = &[
         &["auv-linux", "host-sim"],
         "the node is no_std firmware: it never reaches the host crates",
     ),
+    (
+        "auv-board-support",
+        &["auv-linux", "host-sim"],
+        "the board's decisions are no_std firmware: they never reach the host crates",
+    ),
 ];
 
 /// Checks every rule; fails naming the first crate that breaks one.

@@ -6,7 +6,8 @@
 //! setup                  install what the tests need (idempotent; docs/environment.md)
 //! ci                     THE test command: setup, fmt, clippy, host tests, exhaustive
 //!                        protocol bit flips (release), mutants of the changed flight code,
-//!                        rustdoc -D warnings, thumbv7em core build, MCU image under QEMU (host/MCU digest), HIL suite over vcan
+//!                        rustdoc -D warnings, thumbv7em core build, MCU image under QEMU (host/MCU digest), board image
+//!                        budgets, HIL suite over vcan
 //! layers                 the crates' dependency rules (auv-core never reaches protocol)
 //! mcu build|run|size|core
 //!                        MCU images: build; run the trace under QEMU and compare the digest
@@ -14,6 +15,9 @@
 //! mcu loop               the node image flies every scenario under QEMU, bit-identical to
 //!                        in-process; fault, can-fail and QEMU-lifetime tests; step costs
 //! mcu bless              write what `mcu run` and `mcu loop` measured to ci/expected/mcu/
+//! board build|check|bless
+//!                        the STM32G474 board image: build and check flash/RAM budgets; also
+//!                        compare the figures with ci/expected/board/; rewrite that file
 //! qemu [--no-icount] ELF run any firmware ELF under QEMU, defmt decoded
 //! vm [--force-vm] -- CMD run CMD with vcan0/vcan1 up (natively if the kernel has vcan, else
 //!                        in a virtme-ng VM); its exit status is propagated
@@ -29,6 +33,7 @@
 //!
 //! Every stage of `ci` prints a header and its duration; a stage that cannot run fails.
 
+mod board;
 mod ci;
 mod expected;
 mod guest;
@@ -60,6 +65,7 @@ usage: cargo xtask <command>
   mcu build|run|size|core    MCU images: build / trace under QEMU + digest check / sizes / core libs
   mcu loop                   the node image flies every scenario under QEMU (bit-identical)
   mcu bless                  regenerate ci/expected/mcu/ from `mcu run` and `mcu loop`
+  board build|check|bless    STM32G474 board image: build + budgets / + ci/expected/board/ / rewrite it
   qemu [--no-icount] <ELF>   run a firmware ELF under QEMU with defmt decoding
   vm [--force-vm] -- <cmd>   run <cmd> with vcan up (natively or in a virtme-ng VM)
   hil [--force-vm]           the HIL suite over vcan (one VM boot)
@@ -98,6 +104,9 @@ fn run() -> Result<ExitCode> {
             .map(|_| ExitCode::SUCCESS),
         ["mcu", "size"] => mcu::size(&repo).map(|_| ExitCode::SUCCESS),
         ["mcu", "core"] => mcu::build_core(&repo).map(|_| ExitCode::SUCCESS),
+        ["board", "build"] => board::build_and_size(&repo).map(|()| ExitCode::SUCCESS),
+        ["board", "check"] => board::check(&repo, false).map(|()| ExitCode::SUCCESS),
+        ["board", "bless"] => board::check(&repo, true).map(|()| ExitCode::SUCCESS),
         ["qemu", elf] => mcu::qemu(&repo, std::path::Path::new(elf), true),
         ["qemu", "--no-icount", elf] => mcu::qemu(&repo, std::path::Path::new(elf), false),
         ["vm", rest @ ..] => {

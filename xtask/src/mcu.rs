@@ -37,13 +37,14 @@ const STEP_INSTRUCTION_BUDGET: u64 = 50_000;
 
 /// Every `no_std` crate of the root workspace: each is built for the MCU target, so none can
 /// pull in `std` unnoticed.
-pub const NO_STD_CRATES: [&str; 6] = [
+pub const NO_STD_CRATES: [&str; 7] = [
     "auv-bus",
     "protocol",
     "auv-frame-stream",
     "auv-core",
     "auv-node",
     "auv-trace",
+    "auv-board-support",
 ];
 
 /// Builds the `no_std` libraries for the MCU target (keeps std out of every one of them).
@@ -75,11 +76,7 @@ pub fn build(repo: &Repo) -> Result<PathBuf> {
     println!("mcu: image with {}", toolchain.describe());
     let target_dir = repo.mcu_target_dir()?;
     let sh = repo.shell()?;
-    sh.change_dir(repo.mcu_dir());
-    toolchain
-        .cargo(&sh, &["build", "--release", "--target-dir"])
-        .arg(&target_dir)
-        .run()?;
+    toolchain.build_release(&sh, &repo.mcu_dir(), &target_dir)?;
     for image in NODE_IMAGES.iter().chain([&TRACE_IMAGE]) {
         let elf = target_dir.join(THUMB_TARGET).join("release").join(image);
         if !elf.is_file() {
@@ -95,13 +92,17 @@ pub fn build(repo: &Repo) -> Result<PathBuf> {
 /// Sizes of an ELF (`arm-none-eabi-size`, Berkeley format).
 #[derive(Clone, Copy, Debug)]
 pub struct Sizes {
-    text: u64,
-    data: u64,
-    bss: u64,
+    /// Code and read-only data (flash).
+    pub text: u64,
+    /// Initialised statics (flash and RAM).
+    pub data: u64,
+    /// Zeroed statics (RAM).
+    pub bss: u64,
 }
 
 impl Sizes {
-    fn of(elf: &Path) -> Result<Self> {
+    /// Runs `arm-none-eabi-size` on `elf`.
+    pub fn of(elf: &Path) -> Result<Self> {
         let sh = Shell::new()?;
         let output = cmd!(sh, "arm-none-eabi-size {elf}").read()?;
         let numbers: Vec<u64> = output

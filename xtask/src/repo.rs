@@ -98,6 +98,16 @@ impl Repo {
         self.root.join("firmware").join("mps2-an386")
     }
 
+    /// Target directory of the board image (kept between runs).
+    pub fn board_target_dir(&self) -> Result<PathBuf> {
+        Ok(self.target_dir()?.join("board"))
+    }
+
+    /// The board image's workspace.
+    pub fn board_dir(&self) -> PathBuf {
+        self.root.join("firmware").join("stm32g474")
+    }
+
     /// Project-local tools built once (`cargo install --root`): `target/tools/bin/...`.
     pub fn tools_dir(&self) -> PathBuf {
         self.root.join("target").join("tools")

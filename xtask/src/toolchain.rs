@@ -62,6 +62,15 @@ impl ThumbToolchain {
         }
     }
 
+    /// `cargo build --release` of the image workspace in `dir`, into `target_dir`.
+    pub fn build_release(self, sh: &Shell, dir: &Path, target_dir: &Path) -> Result<()> {
+        sh.change_dir(dir);
+        self.cargo(sh, &["build", "--release", "--target-dir"])
+            .arg(target_dir)
+            .run()?;
+        Ok(())
+    }
+
     /// Extra arguments for building outside a workspace that configures build-std itself.
     pub fn build_std_args(self) -> &'static [&'static str] {
         match self {
