@@ -307,6 +307,15 @@ mod tests {
     }
 
     #[test]
+    fn each_timing_error_says_why() {
+        assert!(TimingError::Invalid.to_string().contains("sample point"));
+        assert_eq!(
+            TimingError::NoSolution.to_string(),
+            "no prescaler gives both bit rates exactly"
+        );
+    }
+
+    #[test]
     fn the_sample_point_follows_the_target() {
         let bus = FdBus {
             nominal_sample_permille: 875,
