@@ -97,4 +97,6 @@ pub struct Poll {
     pub sync: bool,
     /// The bus reported the link down.
     pub link_down: bool,
+    /// Stopped after [`POLL_BUDGET`](super::POLL_BUDGET) frames: more may be waiting.
+    pub more: bool,
 }

@@ -76,6 +76,14 @@ use auv_core::{Autopilot, Inputs, Outputs};
 /// acknowledgements add one each).
 pub const OUTBOX_LEN: usize = 8;
 
+/// Frames one [`Node::poll`] handles at most before it returns. A bus that never runs dry
+/// (a flood of frames, faster than the node decodes them) must not hold the runtime in
+/// `poll` past its deadline: the real-time loop reads its clock between polls and steps on
+/// time, leaving the rest queued (the driver's queue overflows and drops them, counted as
+/// lost frames on our streams). A tick carries a handful of frames, so the bound never
+/// cuts a normal tick short, and lock-step runtimes simply poll again.
+pub const POLL_BUDGET: u32 = 32;
+
 /// Ticks ahead of the last one that still count as newer (half the u32 range: a tick
 /// counter may wrap, a replay from 2^31 ticks ago cannot be told from new data).
 const NEWER_WINDOW: u32 = 1 << 31;
@@ -258,11 +266,14 @@ impl Node {
         Stream::heartbeat(self.config.sync_source).can_id()
     }
 
-    /// Takes every waiting frame from `bus` (at tick `now`), stopping right after a sync so
-    /// that the runtime can step before the next tick's frames are read.
+    /// Takes the waiting frames from `bus` (at tick `now`), stopping right after a sync so
+    /// that the runtime can step before the next tick's frames are read, or after
+    /// [`POLL_BUDGET`] frames ([`Poll::more`]: call again).
     pub fn poll<B: Bus>(&mut self, bus: &mut B, now: u32) -> Poll {
         let mut result = Poll::default();
-        loop {
+        // Every item taken counts, frames and errors alike (a driver that reports an error
+        // on each call must not hold the loop either).
+        for _ in 0..POLL_BUDGET {
             match bus.receive() {
                 Ok(frame) => {
                     result.frames = result.frames.saturating_add(1);
@@ -280,6 +291,8 @@ impl Node {
                 Err(error) => self.on_bus_error(error),
             }
         }
+        result.more = true;
+        result
     }
 
     /// One control step at tick `now`, with the sensor frame received since the last step

@@ -707,3 +707,67 @@ fn a_disarmed_node_does_not_fault_on_a_lost_operator() {
     assert_eq!(last.mode, Mode::Idle);
     assert!(last.faults.is_empty(), "{:?}", last.faults);
 }
+
+/// A bus that never runs dry: every receive returns `item` (a flood). Panics past `limit`
+/// receives, so a poll that would never return fails instead of hanging the test.
+struct Firehose {
+    item: Result<Frame, BusError>,
+    taken: u32,
+    limit: u32,
+}
+
+impl Bus for Firehose {
+    fn send(&mut self, _frame: &Frame) -> Result<(), BusError> {
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Result<Frame, BusError> {
+        self.taken += 1;
+        assert!(self.taken <= self.limit, "poll never returned from a flood");
+        self.item
+    }
+}
+
+#[test]
+fn a_flood_of_frames_returns_from_poll_after_the_budget() {
+    let mut node = node();
+    // 0x001: a high-priority ID outside the table (cangen -g 0 -I 001).
+    let flood = Frame::new(0x001, &[0_u8; 8]).unwrap();
+    let mut bus = Firehose {
+        item: Ok(flood),
+        taken: 0,
+        limit: 10 * POLL_BUDGET,
+    };
+    let poll = node.poll(&mut bus, 0);
+    assert_eq!(poll.frames, POLL_BUDGET);
+    assert!(poll.more && !poll.sync && !poll.link_down);
+    assert_eq!(bus.taken, POLL_BUDGET);
+    // Every frame was handled and counted, none lost on the way out of poll.
+    assert_eq!(node.receiver().link_counters().ignored, POLL_BUDGET);
+    // The next poll goes on where this one stopped.
+    assert_eq!(node.poll(&mut bus, 0).frames, POLL_BUDGET);
+    assert_eq!(node.receiver().link_counters().ignored, 2 * POLL_BUDGET);
+}
+
+#[test]
+fn a_driver_reporting_an_error_on_every_call_returns_from_poll_after_the_budget() {
+    let mut node = node();
+    let mut bus = Firehose {
+        item: Err(BusError::Unsupported),
+        taken: 0,
+        limit: 10 * POLL_BUDGET,
+    };
+    let poll = node.poll(&mut bus, 0);
+    assert_eq!((poll.frames, poll.more), (0, true));
+    assert_eq!(bus.taken, POLL_BUDGET);
+}
+
+#[test]
+fn a_poll_that_drains_the_bus_says_nothing_more_is_waiting() {
+    let mut node = node();
+    let mut bus = MemoryBus::<4>::new();
+    bus.inject(Ok(Frame::new(0x001, &[0_u8; 8]).unwrap()))
+        .unwrap();
+    let poll = node.poll(&mut bus, 0);
+    assert_eq!((poll.frames, poll.more), (1, false));
+}
