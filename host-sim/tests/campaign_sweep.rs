@@ -324,7 +324,7 @@ fn the_log_level_decides_the_per_run_files_and_the_plots_are_drawn() {
         .collect();
     assert!(temps.is_empty(), "{temps:?}");
     // A one-process sweep's directory is no shard.
-    let e = sweep::merge(&[none.clone()], None, false).unwrap_err();
+    let e = sweep::merge(std::slice::from_ref(&none), None, false).unwrap_err();
     assert!(
         format!("{e:#}").contains("is not a shard's directory"),
         "{e:#}"
