@@ -42,6 +42,8 @@ use super::{FlightComputer, LinkError, OperatorCommand};
 
 /// Sensor frames remembered for real-time latencies (a few periods' worth is enough).
 const SENT_AT_LEN: usize = 64;
+/// Frames one drain takes at most before the caller looks at its clock again.
+const DRAIN_BUDGET: usize = 64;
 
 /// How the two ends keep time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -261,7 +263,9 @@ impl<B: WaitBus> BusLink<B> {
 
     /// Handles every frame waiting now.
     fn drain(&mut self) -> Result<(), LinkError> {
-        loop {
+        // Bounded, so that a flood faster than we decode cannot hold the caller past its
+        // deadline (the callers loop on the clock and drain again).
+        for _ in 0..DRAIN_BUDGET {
             match self.bus.receive() {
                 Ok(frame) => self.accept(&frame),
                 Err(BusError::WouldBlock) => return Ok(()),
@@ -280,6 +284,7 @@ impl<B: WaitBus> BusLink<B> {
                 }
             }
         }
+        Ok(())
     }
 
     /// One received frame: time-carrying frames judged first, then the E2E receiver.

@@ -137,3 +137,39 @@ fn the_command_lag_is_summed_in_fixed_memory() {
     // Its size does not depend on the exchanges counted.
     assert_eq!(std::mem::size_of::<Lag>(), 24);
 }
+
+/// A bus that never runs dry (a flood of an unknown ID); panics after `limit` receives, so
+/// that a drain that never returns fails the test instead of hanging it.
+struct Firehose {
+    taken: u64,
+    limit: u64,
+}
+
+impl Bus for Firehose {
+    fn send(&mut self, _frame: &Frame) -> Result<(), BusError> {
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Result<Frame, BusError> {
+        self.taken += 1;
+        assert!(self.taken <= self.limit, "the drain never returned");
+        Ok(Frame::new(0x001, &[0; 8]).unwrap())
+    }
+}
+
+impl WaitBus for Firehose {
+    fn wait(&mut self, _timeout: Option<Duration>) -> Result<bool, BusError> {
+        Ok(true)
+    }
+}
+
+#[test]
+fn a_flood_that_never_runs_dry_ends_the_exchange_by_its_timeout() {
+    // 50 ms of flood are far fewer than 10 million frames, even in a debug build.
+    let mut link = link(Firehose {
+        taken: 0,
+        limit: 10_000_000,
+    });
+    let error = link.exchange(0, Some(&sensor(0)), &[]).unwrap_err();
+    assert!(matches!(error, LinkError::Timeout { tick: 0, .. }), "{error:?}");
+}
