@@ -313,7 +313,12 @@ fn the_log_level_decides_the_per_run_files_and_the_plots_are_drawn() {
         assert!(svg.contains("<svg"), "{plot}");
     }
     assert!(read(&full.join("figures.svg")).contains("depth_error_rms_m"));
-    assert!(read(&full.join("scatter.svg")).contains("environment.waves.significant_height"));
+    let scatter = read(&full.join("scatter.svg"));
+    assert!(scatter.contains("environment.waves.significant_height"));
+    assert!(
+        !scatter.contains("sensors.seed"),
+        "a seed has no scatter panel"
+    );
     assert!(full.join("figures.png").exists() && full.join("scatter.png").exists());
     // Nothing is left under a temporary name.
     let temps: Vec<String> = std::fs::read_dir(&full)

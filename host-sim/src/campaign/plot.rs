@@ -1,6 +1,7 @@
 //! A campaign's plots, SVG and PNG: `figures.*` (per key figure, a histogram with the
 //! empirical CDF over it) and `scatter.*` (the ranking figure against each varied input
-//! that is a number, one panel per input). Failed runs, which have no figures, are left out.
+//! that is a number, one panel per input; seeds have none). Failed runs, which have no
+//! figures, are left out.
 
 use super::Campaign;
 use super::table::Table;
@@ -239,8 +240,11 @@ pub fn write(campaign: &Campaign, table: &Table, dir: &Path) -> Result<(), PlotE
     let columns = super::sweep::input_columns(campaign);
     let panels: Vec<(String, Vec<(f64, f64)>)> = columns
         .iter()
+        .zip(&campaign.vary)
         .enumerate()
-        .filter_map(|(i, name)| {
+        // A seed is a label, not a quantity: no axis for it.
+        .filter(|(_, (_, v))| v.dist != super::vary::Dist::Seed)
+        .filter_map(|(i, (name, _))| {
             let points: Vec<(f64, f64)> = table
                 .rows
                 .iter()
