@@ -188,7 +188,7 @@ fn cargo(repo: &Repo, args: &[&str]) -> Result<()> {
 /// Installs Slurm (this stage only), then host-sim's Slurm test starts a single-node cluster,
 /// submits the campaign's job array and merge job, and compares the merged table with the
 /// one-process table.
-fn slurm(repo: &Repo) -> Result<()> {
+pub fn slurm(repo: &Repo) -> Result<()> {
     setup::ensure_slurm()?;
     let sh = repo.shell()?;
     let _required = sh.push_env("AUV_SLURM", "1");

@@ -70,6 +70,7 @@ usage: cargo xtask <command>
   vm [--force-vm] -- <cmd>   run <cmd> with vcan up (natively or in a virtme-ng VM)
   hil [--force-vm]           the HIL suite over vcan (one VM boot)
   bench mcu                  per-step instruction counts under qemu -icount
+  slurm                      a single-node Slurm runs a campaign's job array + merge (the ci stage)
   mutants [--all | --package NAME | --host | --file PATH...]
                              mutation testing: changed flight code (as in ci) / all of it /
                              one flight crate / host-sim's manoeuvre figures / some files";
@@ -116,6 +117,7 @@ fn run() -> Result<ExitCode> {
         ["hil"] => hil::run(&repo, false).map(|_| ExitCode::SUCCESS),
         ["hil", "--force-vm"] => hil::run(&repo, true).map(|_| ExitCode::SUCCESS),
         ["bench", "mcu"] => mcu::bench(&repo).map(|_| ExitCode::SUCCESS),
+        ["slurm"] => ci::slurm(&repo).map(|()| ExitCode::SUCCESS),
         ["mutants", rest @ ..] => {
             mutants::run(&repo, &mutants::Scope::parse(rest)?).map(|()| ExitCode::SUCCESS)
         }
