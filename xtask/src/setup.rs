@@ -6,7 +6,7 @@
 //! | item | why | how |
 //! |---|---|---|
 //! | rustc-web cargo-web rust-web-src | thumbv7em build without a rustup target | apt |
-//! | gcc-arm-none-eabi | `arm-none-eabi-ld` / `-size` | apt |
+//! | gcc-arm-none-eabi | `arm-none-eabi-ld` / `-size` / `-nm` (MCU and board images) | apt |
 //! | can-utils | candump/cansend/cangen: a bus peer we did not write | apt |
 //! | linux-image-amd64 busybox-static | the VM's kernel (vcan module) and initramfs | apt, no recommends |
 //! | qemu-system-arm qemu-system-x86 | the MCU emulator and the VM | apt, bookworm-backports |
@@ -375,6 +375,7 @@ fn verify_installed() -> Result<()> {
     let mut commands = vec![
         "arm-none-eabi-ld",
         "arm-none-eabi-size",
+        "arm-none-eabi-nm",
         "qemu-system-arm",
         "qemu-system-x86_64",
         "candump",
