@@ -321,9 +321,9 @@ fn the_log_level_decides_the_per_run_files_and_the_plots_are_drawn() {
     );
     assert!(full.join("figures.png").exists() && full.join("scatter.png").exists());
     // Nothing is left under a temporary name.
-    let temps: Vec<String> = std::fs::read_dir(&full)
-        .unwrap()
-        .flatten()
+    let temps: Vec<String> = [full.clone(), full.join("runs")]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(d).unwrap().flatten())
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".tmp"))
         .collect();

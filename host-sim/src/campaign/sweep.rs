@@ -130,23 +130,34 @@ pub fn run_one(campaign: &Campaign, run: u64, log: LogLevel, runs: &Path) -> Row
         Ok(s) => s,
         Err(e) => return failed_row(run, inputs, &format!("input refused: {}", e.chain())),
     };
-    let csv = runs.join(format!("{run}.csv"));
-    let log_path = (log == LogLevel::Full).then_some(csv.as_path());
+    // Streamed under a temporary name: an interrupted sweep leaves no `<run>.csv` that
+    // looks whole.
+    let temp_csv = runs.join(format!(".{run}.csv.tmp"));
+    let log_path = (log == LogLevel::Full).then_some(temp_csv.as_path());
     let ran = crate::cli::run_scenario(&scenario, &Kind::InProcess, false, log_path);
     let (out, summary) = match ran {
         Ok(done) => done,
         Err(e) => {
             if log_path.is_some() {
-                let _ = std::fs::rename(&csv, runs.join(format!("{run}.partial.csv")));
+                let _ = std::fs::rename(&temp_csv, runs.join(format!("{run}.partial.csv")));
             }
             return failed_row(run, inputs, &format!("{e:#}"));
         }
     };
     let mut error = String::new();
+    if log_path.is_some() {
+        let csv = runs.join(format!("{run}.csv"));
+        if let Err(e) = std::fs::rename(&temp_csv, &csv) {
+            error = table::clean(&format!("cannot write {}: {e}", csv.display()));
+        }
+    }
     if log != LogLevel::None {
         let path = runs.join(format!("{run}.summary.json"));
-        if let Err(e) = crate::log::write_summary_json(&summary, &path) {
-            error = table::clean(&format!("cannot write {}: {e}", path.display()));
+        let written = serde_json::to_string_pretty(&summary)
+            .map_err(anyhow::Error::from)
+            .and_then(|json| write_atomic(&path, &format!("{json}\n")));
+        if let Err(e) = written {
+            error = table::clean(&format!("{e:#}"));
         }
     }
     let last = out.records.last();

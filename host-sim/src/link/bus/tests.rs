@@ -171,5 +171,8 @@ fn a_flood_that_never_runs_dry_ends_the_exchange_by_its_timeout() {
         limit: 10_000_000,
     });
     let error = link.exchange(0, Some(&sensor(0)), &[]).unwrap_err();
-    assert!(matches!(error, LinkError::Timeout { tick: 0, .. }), "{error:?}");
+    assert!(
+        matches!(error, LinkError::Timeout { tick: 0, .. }),
+        "{error:?}"
+    );
 }
