@@ -18,6 +18,7 @@
 //! | `ACTUATOR_MISMATCH` | a fitted surface more than `actuator.surface_tolerance` from the previous command on consecutive samples for `actuator.surface_time`, or the shaft more than `actuator.rpm_tolerance` off for `actuator.rpm_time`, while armed ([`ActuatorMonitor`]) | 5° for 1 s; 20 % of max rpm for 3 s | Failsafe |
 //! | `LOOP_OVERRUN` | by the node: `overrun_ticks` consecutive overruns, latched with `Autopilot::raise_fault` | 3 T | Failsafe |
 //! | `OPERATOR_LINK` | by the node: the operator's heartbeat, once heard, not fresh for the node's peer window while armed, latched with `Autopilot::raise_fault` | 3 s | Surface |
+//! | `LEAK` | by the node: the hull's leak detector (`auv-drivers`, debounced over its N samples) reads wet, latched with `Autopilot::raise_fault`, armed or not | N T | Surface |
 //!
 //! Failsafe: neutral fins, propeller ramped to 0 rpm. Surface: pitch up and drive at the
 //! surface speed, holding the heading, until surfaced. Failsafe wins over Surface. The action
@@ -64,16 +65,21 @@ impl FaultFlags {
     pub const LOOP_OVERRUN: Self = Self(1 << 8);
     /// A non-finite or non-positive `dt` was passed to `step`.
     pub const BAD_TIMESTEP: Self = Self(1 << 9);
+    /// Water in the hull (the leak detector reads wet).
+    pub const LEAK: Self = Self(1 << 10);
 
     /// Faults whose action is Surface (the navigation data and the actuators are still
-    /// good: drive up, where the operator can be heard again).
-    pub const SURFACE_ACTION: Self = Self::DEPTH_ENVELOPE.union(Self::OPERATOR_LINK);
+    /// good: drive up, where the operator can be heard again, and where a leaking hull
+    /// can be recovered before the water reaches the electronics).
+    pub const SURFACE_ACTION: Self = Self::DEPTH_ENVELOPE
+        .union(Self::OPERATOR_LINK)
+        .union(Self::LEAK);
 
     /// No fault.
     pub const NONE: Self = Self(0);
 
     /// Every flag with its name, in bit order.
-    pub const ALL: [(Self, &'static str); 10] = [
+    pub const ALL: [(Self, &'static str); 11] = [
         (Self::SENSOR_STALE, "SENSOR_STALE"),
         (Self::SENSOR_NON_FINITE, "SENSOR_NON_FINITE"),
         (Self::SENSOR_OUT_OF_RANGE, "SENSOR_OUT_OF_RANGE"),
@@ -84,6 +90,7 @@ impl FaultFlags {
         (Self::ACTUATOR_MISMATCH, "ACTUATOR_MISMATCH"),
         (Self::LOOP_OVERRUN, "LOOP_OVERRUN"),
         (Self::BAD_TIMESTEP, "BAD_TIMESTEP"),
+        (Self::LEAK, "LEAK"),
     ];
 
     /// The flags of a wire value (bits no flag uses are kept, so nothing is lost).

@@ -136,6 +136,16 @@ quantity!(
     "kg/m³"
 );
 quantity!(
+    /// A pressure (absolute, as a pressure sensor reads it).
+    Pascals,
+    "Pa"
+);
+quantity!(
+    /// A temperature (the water's, as a pressure sensor reads it).
+    DegreesCelsius,
+    "°C"
+);
+quantity!(
     /// A duration (the control step `dt`).
     Seconds,
     "s"

@@ -320,6 +320,42 @@ fn externally_detected_fault_is_latched_with_its_action() {
 }
 
 #[test]
+fn a_leak_surfaces_with_thrust_nose_up_and_stays_latched() {
+    let mut autopilot = armed();
+    autopilot.raise_fault(FaultFlags::LEAK);
+    assert_eq!(autopilot.mode(), Mode::Surface);
+    let mut out = step(&mut autopilot, Some(sample(700)));
+    assert_eq!(out.mode, Mode::Surface);
+    assert!(out.faults.contains(FaultFlags::LEAK));
+    for k in 0..100 {
+        out = step(&mut autopilot, Some(sample(701 + k)));
+    }
+    assert!((out.pitch_command.to_degrees() - 15.0).abs() < 1e-3);
+    assert!(
+        out.demand.pitch.get() < 0.0,
+        "nose-up plane: {:?}",
+        out.demand
+    );
+    assert!(out.rpm.get() > 0.0);
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Autopilot),
+        Err(CommandError::NotAllowed)
+    );
+}
+
+#[test]
+fn a_leak_while_idle_latches_and_refuses_arming() {
+    let mut autopilot = remus_with_stream(OPTIONS.arm_ticks);
+    autopilot.set_setpoint(SETPOINT).expect("valid setpoint");
+    autopilot.raise_fault(FaultFlags::LEAK);
+    assert_eq!(autopilot.mode(), Mode::Surface);
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Autopilot),
+        Err(CommandError::NotAllowed)
+    );
+}
+
+#[test]
 fn bad_timestep_is_a_latched_fault_and_moves_nothing() {
     for dt in [f32::NAN, 0.0, -0.02, 1.0, f32::INFINITY] {
         let mut autopilot = armed();

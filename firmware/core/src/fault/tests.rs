@@ -232,3 +232,18 @@ fn each_fault_flag_is_one_bit_at_its_position_in_the_table() {
     assert!(FaultFlags::SURFACE_ACTION.contains(FaultFlags::OPERATOR_LINK));
     assert!(!FaultFlags::SURFACE_ACTION.intersects(FaultFlags::SENSOR_STALE));
 }
+
+#[test]
+fn a_leak_is_bit_10_and_surfaces_unless_a_failsafe_fault_is_latched() {
+    assert_eq!(FaultFlags::LEAK.bits(), 1 << 10);
+    assert!(FaultFlags::SURFACE_ACTION.contains(FaultFlags::LEAK));
+    assert_eq!(FaultFlags::LEAK.action(), FaultAction::Surface);
+    assert_eq!(
+        (FaultFlags::LEAK | FaultFlags::DEPTH_ENVELOPE).action(),
+        FaultAction::Surface
+    );
+    assert_eq!(
+        (FaultFlags::LEAK | FaultFlags::SENSOR_STALE).action(),
+        FaultAction::Failsafe
+    );
+}
