@@ -18,7 +18,7 @@ const RULES: &[(&str, &[&str], &str)] = &[
     ),
     (
         "auv-core",
-        &["protocol", "auv-bus", "auv-node"],
+        &["protocol", "auv-bus", "auv-node", "auv-drivers"],
         "the control core knows no bus: the node converts at its boundary",
     ),
     (
@@ -30,6 +30,11 @@ const RULES: &[(&str, &[&str], &str)] = &[
         "auv-frame-stream",
         &["protocol", "auv-core", "auv-node"],
         "the byte-stream transport carries CAN frames, like a CAN controller: no message type",
+    ),
+    (
+        "auv-drivers",
+        &["protocol", "auv-bus", "auv-node", "auv-linux", "host-sim"],
+        "a driver knows its chip and the unit types, not the bus, the node or the host",
     ),
     (
         "auv-node",

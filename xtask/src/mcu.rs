@@ -37,7 +37,7 @@ const STEP_INSTRUCTION_BUDGET: u64 = 50_000;
 
 /// Every `no_std` crate of the root workspace: each is built for the MCU target, so none can
 /// pull in `std` unnoticed.
-pub const NO_STD_CRATES: [&str; 7] = [
+pub const NO_STD_CRATES: [&str; 8] = [
     "auv-bus",
     "protocol",
     "auv-frame-stream",
@@ -45,6 +45,7 @@ pub const NO_STD_CRATES: [&str; 7] = [
     "auv-node",
     "auv-trace",
     "auv-board-support",
+    "auv-drivers",
 ];
 
 /// Builds the `no_std` libraries for the MCU target (keeps std out of every one of them).
