@@ -52,12 +52,14 @@
 
 mod config;
 mod events;
+pub mod onboard;
 #[cfg(test)]
 mod tests;
 pub mod wire;
 
 pub use config::{NodeConfig, NodeConfigError};
 pub use events::{NodeCounters, Poll, Received, StepReport};
+pub use onboard::{NoPeripherals, Onboard, OnboardDepth, Peripherals};
 
 use protocol::{
     E2eStatus, Frame, Heartbeat, Message, MessageKind, NodeId, NodeState, PROTOCOL_VERSION,
@@ -298,6 +300,17 @@ impl Node {
     /// One control step at tick `now`, with the sensor frame received since the last step
     /// (or none); queues Status, ActuatorFrame and Heartbeat as due.
     pub fn step(&mut self, now: u32) -> StepReport {
+        self.step_with(now, &mut NoPeripherals)
+    }
+
+    /// [`Self::step`] on a board with peripherals of its own: they are read once, before
+    /// the core steps ([`onboard`]: an on-board depth replaces the frame's, a leak raises
+    /// `LEAK`).
+    pub fn step_with<P: Peripherals>(&mut self, now: u32, peripherals: &mut P) -> StepReport {
+        let board = peripherals.read();
+        if board.leak == auv_drivers::leak::Leak::Wet {
+            self.autopilot.raise_fault(FaultFlags::LEAK);
+        }
         let sensor = self.pending.take();
         let tick = sensor.as_ref().map_or(self.tick, |frame| frame.tick);
         if sensor.is_none() {
@@ -308,7 +321,7 @@ impl Node {
             self.autopilot.raise_fault(FaultFlags::OPERATOR_LINK);
         }
         let inputs = Inputs {
-            nav: sensor.as_ref().map(wire::nav_sample),
+            nav: onboard::apply(sensor.as_ref().map(wire::nav_sample), board.depth),
         };
         let outputs = self.autopilot.step(&inputs, self.dt);
         // Polling counts the stream timeouts reported in Status.
