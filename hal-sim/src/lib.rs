@@ -3,6 +3,7 @@
 
 pub mod can;
 pub mod clock;
+pub mod devices;
 pub mod memory;
 pub mod runtime;
 pub mod stream;
