@@ -23,12 +23,15 @@ use integration_tests::mcu::{self, Images};
 use integration_tests::scenarios::{HEADING_STEP, first_difference, workspace};
 use protocol::{ActuatorFrame, Message, SensorFrame, Status, Transmitter};
 
+/// Every scenario the image can fly: not those with simulated on-board devices
+/// (`[onboard]`), which only the node in the simulator's process can read.
 fn scenario_files() -> Vec<PathBuf> {
     let dir = workspace().join("host-sim").join("scenarios");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .expect("scenario directory")
         .map(|entry| entry.expect("entry").path())
         .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
+        .filter(|path| load(path).onboard.is_none())
         .collect();
     files.sort();
     files

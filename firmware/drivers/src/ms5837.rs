@@ -73,6 +73,11 @@ impl Osr {
         }
     }
 
+    /// The number of samples (256 … 8192).
+    pub const fn ratio(self) -> u32 {
+        256 << self.step()
+    }
+
     /// The datasheet's maximum conversion time, µs (the driver waits this long).
     pub const fn conversion_us(self) -> u32 {
         match self {

@@ -9,10 +9,12 @@
 //! [`SimClock`] only advances through [`SimDelay`], so a run stays deterministic and a
 //! driver that does not wait a conversion out reads what the real part gives, 0.
 
+pub mod board;
 pub mod leak;
 pub mod ms5837;
 pub mod pwm;
 
+pub use board::{BoardPeripherals, BoardSpec, SimBoard};
 pub use leak::SimLeakPin;
 pub use ms5837::SimMs5837;
 pub use pwm::SimPwm;

@@ -74,6 +74,23 @@ impl runner::Observer for Watch<'_> {
     }
 }
 
+/// The flight computer `scenario` is flown by on `kind`: with its on-board devices when it
+/// has an `[onboard]` section, with its heading design when it has one.
+fn open(
+    scenario: &Scenario,
+    kind: &link::Kind,
+) -> Result<Box<dyn link::FlightComputer>, link::LinkError> {
+    match &scenario.onboard {
+        Some(onboard) => link::open_onboard(kind, scenario.preset, scenario.period, onboard.spec),
+        None => link::open_configured(
+            kind,
+            scenario.preset,
+            scenario.heading_design.as_ref().map(|(_, c)| *c),
+            scenario.period,
+        ),
+    }
+}
+
 /// Runs a loaded scenario with the link of `kind`, showing a progress bar on a terminal
 /// when `progress` is set and streaming the CSV log to `log` (written on a second thread
 /// while the run goes on) when given.
@@ -83,12 +100,7 @@ pub fn run_scenario(
     progress: bool,
     log: Option<&Path>,
 ) -> anyhow::Result<(RunOutput, Summary)> {
-    let mut computer = link::open_configured(
-        kind,
-        scenario.preset,
-        scenario.heading_design.as_ref().map(|(_, c)| *c),
-        scenario.period,
-    )?;
+    let mut computer = open(scenario, kind)?;
     let (out, summary, _) = run_scenario_reported(scenario, computer.as_mut(), progress, log)?;
     Ok((out, summary))
 }
@@ -352,12 +364,7 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
         // The image's defmt log, undecoded: `defmt-print -e <elf> < <name>.defmt`.
         options.log = Some(dir.join(format!("{name}.defmt")));
     }
-    let mut computer = link::open_configured(
-        &kind,
-        scenario.preset,
-        scenario.heading_design.as_ref().map(|(_, c)| *c),
-        scenario.period,
-    )?;
+    let mut computer = open(&scenario, &kind)?;
     let ran = run_scenario_stoppable(
         &scenario,
         computer.as_mut(),

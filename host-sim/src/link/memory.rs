@@ -11,6 +11,7 @@ use std::time::Duration;
 
 use auv_bus::{Bus, BusError};
 use auv_linux::WaitBus;
+use auv_linux::devices::{BoardPeripherals, SimBoard};
 use auv_node::{Node, NodeConfig, Received};
 use protocol::Frame;
 
@@ -22,6 +23,8 @@ use auv_core::presets::Preset;
 pub struct NodeOnMemory {
     node: Node,
     inbox: VecDeque<Frame>,
+    /// The board's own peripherals (on-board depth, leak), when simulated.
+    peripherals: Option<BoardPeripherals>,
 }
 
 impl NodeOnMemory {
@@ -43,6 +46,7 @@ impl NodeOnMemory {
         Ok(Self {
             node,
             inbox: VecDeque::new(),
+            peripherals: None,
         })
     }
 
@@ -56,7 +60,10 @@ impl Bus for NodeOnMemory {
     fn send(&mut self, frame: &Frame) -> Result<(), BusError> {
         let now = self.node.steps();
         if let Received::Sync { .. } = self.node.on_frame(frame.id(), frame.payload(), now) {
-            self.node.step(now);
+            match self.peripherals.as_mut() {
+                Some(board) => self.node.step_with(now, board),
+                None => self.node.step(now),
+            };
             self.inbox
                 .extend(std::iter::from_fn(|| self.node.pop_frame()));
         }
@@ -86,6 +93,32 @@ pub fn open(preset: Preset, period: f64) -> Result<BusLink<NodeOnMemory>, LinkEr
     BusLink::new(
         bus,
         "an in-memory bus (node in this process)".to_owned(),
+        Timing::Lockstep,
+        period,
+        timeout,
+    )
+}
+
+/// [`open`] with the board's own peripherals: the node reads its depth and leak detector
+/// through the drivers from `board`'s simulated devices.
+///
+/// # Errors
+/// As [`open`]; [`LinkError::Setup`] for a leak debounce of 0.
+pub fn open_onboard(
+    preset: Preset,
+    period: f64,
+    board: &SimBoard,
+) -> Result<BusLink<NodeOnMemory>, LinkError> {
+    let mut bus = NodeOnMemory::new(preset, period)?;
+    bus.peripherals = Some(
+        board
+            .peripherals()
+            .map_err(|e| LinkError::Setup(format!("leak detector: {e:?}")))?,
+    );
+    let timeout = Duration::from_millis(10);
+    BusLink::new(
+        bus,
+        "an in-memory bus (node in this process, MS5837 depth on its I2C)".to_owned(),
         Timing::Lockstep,
         period,
         timeout,

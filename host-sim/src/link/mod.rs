@@ -13,6 +13,7 @@ pub mod bus;
 pub mod can;
 pub mod in_process;
 pub mod memory;
+pub mod onboard;
 pub mod qemu;
 
 pub use bus::{BusLink, Timing};
@@ -134,6 +135,12 @@ pub trait FlightComputer {
     fn finish(&mut self) -> Result<Option<FinishReport>, LinkError> {
         Ok(None)
     }
+
+    /// The plant's end of the flight computer's simulated on-board devices (depth sensor,
+    /// leak probe), when it reads its own: the runner sets them from the plant every tick.
+    fn board(&self) -> Option<&auv_linux::devices::SimBoard> {
+        None
+    }
 }
 
 /// What a flight computer reported at the end of a run.
@@ -166,6 +173,32 @@ pub enum Kind {
     },
     /// The MCU node image under QEMU `mps2-an386`, over a byte stream ([`qemu`]).
     Qemu(qemu::QemuOptions),
+}
+
+/// The flight computer for a scenario with simulated on-board devices (`[onboard]`): the
+/// firmware node, in this process behind the in-memory bus, reading its depth sensor and
+/// leak probe through the drivers ([`onboard::Onboard`]). The in-process core alone has no
+/// peripherals, so `InProcess` and `Memory` both give this node; the other links run the
+/// node elsewhere, where these simulated devices are not, and are refused.
+///
+/// # Errors
+/// [`LinkError::Setup`] for another link, or as [`memory::open_onboard`].
+pub fn open_onboard(
+    kind: &Kind,
+    preset: auv_core::presets::Preset,
+    period: f64,
+    spec: auv_linux::devices::BoardSpec,
+) -> Result<Box<dyn FlightComputer>, LinkError> {
+    match kind {
+        Kind::InProcess | Kind::Memory => Ok(Box::new(onboard::Onboard::open(
+            preset,
+            period,
+            auv_linux::devices::SimBoard::new(spec),
+        )?)),
+        _ => Err(LinkError::Setup(
+            "simulated on-board devices ([onboard]) are flown by the node in this process only (the default link or --bus memory)".to_owned(),
+        )),
+    }
 }
 
 /// [`open`] with `config` in place of the preset's own configuration when given (a

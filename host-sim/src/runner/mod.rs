@@ -9,6 +9,7 @@
 //! (except the optional per-phase profile, which is never logged), so the same scenario gives
 //! the same records bit for bit whatever the link.
 
+mod board;
 pub mod frame;
 pub mod operator;
 pub mod store;
@@ -174,6 +175,9 @@ pub fn run_observed(
             if let OperatorCommand::Setpoint(s) = c {
                 setpoint = Some(*s);
             }
+        }
+        if let Some(board) = computer.board() {
+            board::set(board, scenario, tick, &plant)?;
         }
         let command = computer.exchange(tick, sensor.as_ref(), &commands)?;
         if command.tick != tick {

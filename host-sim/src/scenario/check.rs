@@ -205,6 +205,22 @@ pub(super) fn scenario(
         actuator_faults.push(ActuatorFault { tick, jam });
     }
     actuator_faults.sort_by_key(|f| f.tick);
+    let onboard = match &raw.onboard {
+        Some(o) => Some(super::onboard::Onboard {
+            spec: super::onboard::spec(&c, o)?,
+            leak_tick: match o.leak_time {
+                Some(t) => Some(tick_of(
+                    &c,
+                    "onboard.leak_time",
+                    t,
+                    timeline,
+                    &mut warnings,
+                )?),
+                None => None,
+            },
+        }),
+        None => None,
+    };
     Ok(Scenario {
         path: path.to_path_buf(),
         name: raw.name,
@@ -225,6 +241,7 @@ pub(super) fn scenario(
         manoeuvre,
         events,
         actuator_faults,
+        onboard,
         warnings,
     })
 }

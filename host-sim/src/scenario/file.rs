@@ -51,6 +51,10 @@ pub struct ScenarioFile {
     /// Actuators that jam at given times (injected plant faults).
     #[serde(default)]
     pub actuator_faults: Vec<ActuatorFaultFile>,
+    /// The autopilot's own depth sensor and leak probe (`[onboard]`): depth read through
+    /// the MS5837 driver on the node's I²C instead of from the sensor frame.
+    #[serde(default)]
+    pub onboard: Option<super::onboard::OnboardFile>,
 }
 
 /// `[[actuator_faults]]`: from `time` on, an actuator holds where it is.

@@ -40,6 +40,7 @@
 
 mod check;
 pub mod file;
+pub mod onboard;
 
 pub use auv_core::presets::Preset;
 
@@ -120,6 +121,8 @@ pub struct Scenario {
     pub events: Vec<Event>,
     /// Injected actuator faults, by tick.
     pub actuator_faults: Vec<ActuatorFault>,
+    /// The autopilot's own depth sensor and leak probe, when simulated.
+    pub onboard: Option<onboard::Onboard>,
     /// What the check let through but a reader should know (a time between two ticks,
     /// applied at the next), each naming its field.
     pub warnings: Vec<String>,

@@ -242,6 +242,8 @@ fn osr_commands_and_times_follow_the_datasheet_table() {
     let d1: Vec<u8> = Osr::ALL.iter().map(|o| o.d1_command()).collect();
     let d2: Vec<u8> = Osr::ALL.iter().map(|o| o.d2_command()).collect();
     let us: Vec<u32> = Osr::ALL.iter().map(|o| o.conversion_us()).collect();
+    let ratio: Vec<u32> = Osr::ALL.iter().map(|o| o.ratio()).collect();
+    assert_eq!(ratio, [256, 512, 1024, 2048, 4096, 8192]);
     assert_eq!(d1, [0x40, 0x42, 0x44, 0x46, 0x48, 0x4A]);
     assert_eq!(d2, [0x50, 0x52, 0x54, 0x56, 0x58, 0x5A]);
     assert_eq!(us, [600, 1_170, 2_280, 4_540, 9_040, 18_080]);
