@@ -6,7 +6,8 @@
 //! every mutant excluded there is listed with the reason it is equivalent to the original.
 //!
 //! - `cargo xtask mutants` (the `mutants` stage of `ci`): the mutants on the lines of the
-//!   flight code (auv-bus, protocol, auv-frame-stream, auv-core, auv-node, auv-board-support)
+//!   flight code (auv-bus, protocol, auv-frame-stream, auv-core, auv-node, auv-board-support,
+//!   auv-drivers)
 //!   changed since the recorded base (`.cargo/mutants-base`, the commit up to which
 //!   the mutants were tested), so a change that adds untested behaviour fails CI;
 //! - `cargo xtask mutants --all`: every mutant of the flight crates (hours on two cores);
@@ -41,6 +42,7 @@ const FLIGHT: &[(&str, &str)] = &[
     ("auv-core", "firmware/core/src"),
     ("auv-node", "firmware/node/src"),
     ("auv-board-support", "firmware/board-support/src"),
+    ("auv-drivers", "firmware/drivers/src"),
 ];
 
 /// The host code whose figures a user trusts: host-sim, its manoeuvre figures.

@@ -10,7 +10,7 @@ use auv_core::units::{
 };
 use auv_core::{
     Autopilot, CommandError, FaultFlags, Inputs, ManualCommand, ManualDemand, Mode, ModeRequest,
-    NavSample, Setpoint,
+    NavSample, Outputs, Setpoint,
 };
 use common::{fly, remus_with_stream, sample, step};
 
@@ -263,6 +263,18 @@ fn non_finite_or_implausible_sample_faults_at_once_and_never_reaches_the_loops()
     }
 }
 
+/// The Surface action under way: pitch up (θc = surface pitch, 15°), a nose-up plane and a
+/// forward rpm.
+fn assert_surfacing_with_thrust(out: &Outputs) {
+    assert!((out.pitch_command.to_degrees() - 15.0).abs() < 1e-3);
+    assert!(
+        out.demand.pitch.get() < 0.0,
+        "nose-up plane: {:?}",
+        out.demand
+    );
+    assert!(out.rpm.get() > 0.0);
+}
+
 #[test]
 fn depth_beyond_the_envelope_surfaces_with_thrust_and_latches() {
     let mut autopilot = armed();
@@ -280,14 +292,7 @@ fn depth_beyond_the_envelope_surfaces_with_thrust_and_latches() {
     for k in 0..100 {
         out = step(&mut autopilot, Some(deep(4 + k)));
     }
-    // Pitch up (θc = surface pitch, 15°) and a forward rpm.
-    assert!((out.pitch_command.to_degrees() - 15.0).abs() < 1e-3);
-    assert!(
-        out.demand.pitch.get() < 0.0,
-        "nose-up plane: {:?}",
-        out.demand
-    );
-    assert!(out.rpm.get() > 0.0);
+    assert_surfacing_with_thrust(&out);
     // Back inside the envelope: still Surface until reset.
     out = step(&mut autopilot, Some(sample(900)));
     assert_eq!(out.mode, Mode::Surface);
@@ -330,13 +335,7 @@ fn a_leak_surfaces_with_thrust_nose_up_and_stays_latched() {
     for k in 0..100 {
         out = step(&mut autopilot, Some(sample(701 + k)));
     }
-    assert!((out.pitch_command.to_degrees() - 15.0).abs() < 1e-3);
-    assert!(
-        out.demand.pitch.get() < 0.0,
-        "nose-up plane: {:?}",
-        out.demand
-    );
-    assert!(out.rpm.get() > 0.0);
+    assert_surfacing_with_thrust(&out);
     assert_eq!(
         autopilot.request_mode(ModeRequest::Autopilot),
         Err(CommandError::NotAllowed)

@@ -11,8 +11,13 @@
     )
 )]
 
+#[cfg(all(feature = "mock", not(test)))]
+extern crate std;
+
 pub mod depth;
 pub mod leak;
+#[cfg(any(test, feature = "mock"))]
+pub mod mock;
 pub mod ms5837;
 pub mod servo;
 

@@ -15,30 +15,10 @@ use embedded_hal_mock::eh1::i2c::{Mock as I2cMock, Transaction as I2c};
 use super::*;
 use crate::depth::DepthConversion;
 
-const EXAMPLE_PROM: [u16; PROM_WORDS] = [0x9340, 34982, 36352, 20328, 22354, 26646, 26146];
-const EXAMPLE_D1: u32 = 4_958_179;
-const EXAMPLE_D2: u32 = 6_815_414;
-
-fn prom_transactions(words: &[u16; PROM_WORDS]) -> Vec<I2c> {
-    let mut list = vec![I2c::write(ADDRESS, vec![CMD_RESET])];
-    for (n, word) in words.iter().enumerate() {
-        let command = CMD_PROM_READ + 2 * u8::try_from(n).unwrap();
-        list.push(I2c::write_read(
-            ADDRESS,
-            vec![command],
-            word.to_be_bytes().to_vec(),
-        ));
-    }
-    list
-}
-
-fn conversion(command: u8, value: u32) -> [I2c; 2] {
-    let [_, high, middle, low] = value.to_be_bytes();
-    [
-        I2c::write(ADDRESS, vec![command]),
-        I2c::write_read(ADDRESS, vec![CMD_ADC_READ], vec![high, middle, low]),
-    ]
-}
+use crate::mock::{
+    EXAMPLE_D1, EXAMPLE_D2, EXAMPLE_PROM, conversion_transactions as conversion,
+    init_transactions as prom_transactions,
+};
 
 fn example_prom() -> Prom {
     Prom::from_words(EXAMPLE_PROM).unwrap()

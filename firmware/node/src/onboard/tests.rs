@@ -5,15 +5,15 @@ use crate::{Node, NodeConfig};
 use auv_core::fault::FaultFlags;
 use auv_core::presets;
 use auv_drivers::leak::ActiveLevel;
-use auv_drivers::ms5837::{ADDRESS, CMD_ADC_READ, CMD_PROM_READ, CMD_RESET, Osr};
+use auv_drivers::mock::{
+    EXAMPLE_D1, EXAMPLE_D2, EXAMPLE_PROM, conversion_transactions, init_transactions,
+};
+use auv_drivers::ms5837::{ADDRESS, CMD_RESET, Osr};
 use embedded_hal::i2c::ErrorKind;
 use embedded_hal_mock::eh1::delay::NoopDelay;
 use embedded_hal_mock::eh1::digital::{Mock as PinMock, State, Transaction as Pin};
 use embedded_hal_mock::eh1::i2c::{Mock as I2cMock, Transaction as I2c};
 use protocol::{Message, SensorFrame, Transmitter};
-
-/// The MS5837-30BA datasheet's worked example PROM (valid CRC-4 0x9).
-const PROM: [u16; 7] = [0x9340, 34982, 36352, 20328, 22354, 26646, 26146];
 
 struct Fixed(Onboard);
 
@@ -112,33 +112,12 @@ fn the_core_sees_the_onboard_depth() {
     );
 }
 
-fn prom_reads() -> Vec<I2c> {
-    let mut list = vec![I2c::write(ADDRESS, vec![CMD_RESET])];
-    for (n, word) in PROM.iter().enumerate() {
-        let command = CMD_PROM_READ + 2 * u8::try_from(n).unwrap();
-        list.push(I2c::write_read(
-            ADDRESS,
-            vec![command],
-            word.to_be_bytes().to_vec(),
-        ));
-    }
-    list
-}
-
-fn conversion(command: u8, value: u32) -> [I2c; 2] {
-    let [_, high, middle, low] = value.to_be_bytes();
-    [
-        I2c::write(ADDRESS, vec![command]),
-        I2c::write_read(ADDRESS, vec![CMD_ADC_READ], vec![high, middle, low]),
-    ]
-}
-
 #[test]
 fn depth_and_leak_reads_the_sensor_through_the_driver() {
     let osr = Osr::Osr256;
-    let mut list = prom_reads();
-    list.extend(conversion(osr.d1_command(), 4_958_179));
-    list.extend(conversion(osr.d2_command(), 6_815_414));
+    let mut list = init_transactions(&EXAMPLE_PROM);
+    list.extend(conversion_transactions(osr.d1_command(), EXAMPLE_D1));
+    list.extend(conversion_transactions(osr.d2_command(), EXAMPLE_D2));
     let i2c = I2cMock::new(&list);
     let pin = PinMock::new(&[Pin::get(State::High)]);
     let leak = LeakDetector::new(pin.clone(), ActiveLevel::High, 1).unwrap();
