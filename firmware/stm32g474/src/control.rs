@@ -5,7 +5,8 @@
 //! delays it. The deadline rule is the host's real-time runtime's
 //! ([`auv_board_support::schedule`]): a step that ends after the next deadline is an
 //! overrun, recorded in the node (which latches `LOOP_OVERRUN` after consecutive ones),
-//! and the deadlines already passed are skipped.
+//! and the deadlines already passed are skipped. Each step reads the on-board depth sensor
+//! and leak detector and ends by driving the fin servos.
 
 use auv_board_support::schedule::Deadlines;
 use auv_bus::Bus;
@@ -13,11 +14,13 @@ use auv_node::Node;
 use embassy_time::{Instant, Timer};
 
 use crate::can::{FdcanBus, RX_DEPTH};
+use crate::onboard::{Fins, Sensors};
 use crate::shared::{self, Snapshot};
 
-/// Runs `node` on `bus` for ever.
+/// Runs `node` on `bus` for ever, with the on-board `sensors` read in each step and the
+/// step's surface angles on `fins`.
 #[embassy_executor::task]
-pub async fn run(mut node: Node, mut bus: FdcanBus) {
+pub async fn run(mut node: Node, mut bus: FdcanBus, mut sensors: Sensors, mut fins: Fins) {
     let period_us = node.config().period_us();
     let Some(mut deadlines) = Deadlines::new(Instant::now().as_micros(), period_us) else {
         // NodeConfig refuses a zero period; nothing to run without one.
@@ -29,7 +32,8 @@ pub async fn run(mut node: Node, mut bus: FdcanBus) {
         let woke = Instant::now();
         let tick = deadlines.tick();
         receive(&mut node, &mut bus, tick, &mut snapshot);
-        let _ = node.step(tick);
+        let report = node.step_with(tick, &mut sensors);
+        fins.command(&report.outputs.surfaces);
         // A frame the bus refuses stays queued in the node (and is counted there).
         let _ = node.flush(&mut bus);
         let done = Instant::now();

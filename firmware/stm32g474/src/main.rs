@@ -11,6 +11,7 @@ mod background;
 mod can;
 mod clocks;
 mod control;
+mod onboard;
 mod shared;
 mod stack;
 
@@ -82,9 +83,29 @@ async fn main(spawner: Spawner) {
             return;
         }
     };
+    let sensors = onboard::sensors(p.I2C1, p.PB8, p.PB9, p.PC0);
+    let fins = onboard::Fins::new(onboard::FinPins {
+        tim3: p.TIM3,
+        tim4: p.TIM4,
+        pa6: p.PA6,
+        pa7: p.PA7,
+        pb0: p.PB0,
+        pb1: p.PB1,
+        pb6: p.PB6,
+    });
+    let (sensors, fins) = match (sensors, fins) {
+        (Ok(sensors), Ok(fins)) => (sensors, fins),
+        (Err(error), _) | (_, Err(error)) => {
+            defmt::error!(
+                "on-board peripherals not set up: {}; staying disarmed",
+                error
+            );
+            return;
+        }
+    };
     interrupt::UART4.set_priority(CONTROL_PRIORITY);
     let control = CONTROL.start(interrupt::UART4);
-    match control::run(node, bus) {
+    match control::run(node, bus, sensors, fins) {
         Ok(task) => control.spawn(task),
         Err(_) => defmt::error!("control task already running"),
     }
