@@ -75,3 +75,6 @@ impl DepthConversion {
         self.density.get() * GRAVITY
     }
 }
+
+#[cfg(test)]
+mod tests;
