@@ -26,8 +26,8 @@ pub enum CalibrationError {
 }
 
 /// How one servo turns a surface angle into a pulse width: the pulse at 0 rad, the
-/// slope, the direction, and the limits of both. The vehicle configuration holds one per
-/// surface (host-sim's vehicle file `[[servo]]` tables).
+/// slope, the direction, and the limits of both, one per surface. (Where a vehicle keeps
+/// them is the board's configuration; no vehicle file carries them yet.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ServoCalibration {
@@ -41,7 +41,7 @@ pub struct ServoCalibration {
     max_pulse_us: f32,
 }
 
-/// The fields of a [`ServoCalibration`] as a vehicle file states them.
+/// The fields of a [`ServoCalibration`] as a configuration states them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ServoSpec {
     /// PWM period, µs (20 000 at the usual 50 Hz).

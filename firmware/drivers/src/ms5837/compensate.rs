@@ -48,18 +48,24 @@ pub fn first_order(prom: &Prom, d2: u32) -> FirstOrder {
     }
 }
 
+/// The extra OFFi and SENSi terms below −15 °C: 7·(TEMP + 1500)² and 4·(TEMP + 1500)².
+fn very_cold(temp: i64) -> (i64, i64) {
+    if temp < -1500 {
+        let very = temp + 1500;
+        (7 * very * very, 4 * very * very)
+    } else {
+        (0, 0)
+    }
+}
+
 /// The second-order corrections (Ti, OFFi, SENSi) of the datasheet for the 30BA.
 pub fn second_order(first: &FirstOrder) -> (i64, i64, i64) {
     let cold = first.temp - 2000;
     if first.temp < 2000 {
         let ti = (3 * first.dt * first.dt) >> 33;
-        let mut offi = (3 * cold * cold) >> 1;
-        let mut sensi = (5 * cold * cold) >> 3;
-        if first.temp < -1500 {
-            let very = first.temp + 1500;
-            offi += 7 * very * very;
-            sensi += 4 * very * very;
-        }
+        let (off_very, sens_very) = very_cold(first.temp);
+        let offi = ((3 * cold * cold) >> 1) + off_very;
+        let sensi = ((5 * cold * cold) >> 3) + sens_very;
         (ti, offi, sensi)
     } else {
         let ti = (2 * first.dt * first.dt) >> 37;

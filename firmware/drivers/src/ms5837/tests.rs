@@ -31,6 +31,40 @@ fn datasheet_example_prom_passes_crc4() {
 }
 
 #[test]
+fn crc4_matches_the_datasheets_routine_on_other_proms() {
+    // CRCs of random PROMs computed with the datasheet's C routine, transliterated.
+    let cases: [([u16; PROM_WORDS], u8); 5] = [
+        (
+            [0x15c1, 0x7a8b, 0x4561, 0xe220, 0xf49f, 0x378d, 0xb60b],
+            0x6,
+        ),
+        (
+            [0x968d, 0xb264, 0xefe9, 0xb725, 0x69dd, 0x3254, 0x1cc1],
+            0x2,
+        ),
+        (
+            [0x22b6, 0x3afd, 0xcb2e, 0x08d6, 0x9414, 0x6485, 0xdeb2],
+            0x7,
+        ),
+        (
+            [0x6961, 0x30b4, 0xd614, 0xe4d5, 0xcdf7, 0xe933, 0x0fa5],
+            0x2,
+        ),
+        ([0, 0, 0, 0, 10_000, 65_535, 0], 0xe),
+    ];
+    for (words, crc) in cases {
+        assert_eq!(crc4(&words), crc, "{words:04x?}");
+    }
+}
+
+#[test]
+fn the_prom_keeps_the_words_read() {
+    assert_eq!(example_prom().words(), EXAMPLE_PROM);
+    assert_eq!(example_prom().coefficient(6), 26146);
+    assert_eq!(example_prom().coefficient(7), 0);
+}
+
+#[test]
 fn a_flipped_bit_anywhere_in_the_prom_fails_crc4() {
     for word in 0..PROM_WORDS {
         for bit in 0..16 {
@@ -105,6 +139,31 @@ fn cold_water_between_minus_15_and_20_c_skips_the_very_cold_terms() {
     assert_eq!(ti, (3 * 321_376_i64 * 321_376) >> 33);
     assert_eq!(offi, (3 * 1002 * 1002) >> 1);
     assert_eq!(sensi, (5 * 1002 * 1002) >> 3);
+}
+
+#[test]
+fn cold_water_pressure_uses_the_second_order_sensitivity() {
+    // D2 = 6 500 000 (9.98 °C): OFF2 = OFF − ⌊3·1002²/2⌋, SENS2 = SENS − ⌊5·1002²/8⌋,
+    // P = ⌊(⌊D1·SENS2/2²¹⌋ − OFF2)/2¹³⌋.
+    let first = compensate::first_order(&example_prom(), 6_500_000);
+    let off2 = first.off - ((3 * 1002 * 1002) >> 1);
+    let sens2 = first.sens - ((5 * 1002 * 1002) >> 3);
+    let p = (((i64::from(EXAMPLE_D1) * sens2) >> 21) - off2) >> 13;
+    let out = compensate(&example_prom(), EXAMPLE_D1, 6_500_000).unwrap();
+    assert_eq!(i64::from(out.deci_millibar), p);
+    let ti = (3 * first.dt * first.dt) >> 33;
+    assert_eq!(i64::from(out.centi_celsius), first.temp - ti);
+}
+
+#[test]
+fn a_zero_d1_is_refused_even_where_the_formula_would_give_a_pressure() {
+    // C4 = 10 000, C5 = 65 535, everything else 0: with D2 = 1, OFF < 0 and SENS = 0, so the
+    // formula gives the same in-range pressure for any D1; only the zero check refuses D1 = 0.
+    let mut words = [0, 0, 0, 0, 10_000, 65_535, 0];
+    words[0] = u16::from(crc4(&words)) << 12;
+    let prom = Prom::from_words(words).unwrap();
+    assert!(compensate(&prom, 1, 1).is_some());
+    assert_eq!(compensate(&prom, 0, 1), None);
 }
 
 #[test]
