@@ -3,7 +3,7 @@
 //! Sequence (MS5837-30BA datasheet): `Reset` (0x1E), then the PROM words at 0xA0..=0xAC
 //! checked with CRC-4; each reading starts a D1 (pressure) conversion, waits the OSR's
 //! conversion time through [`DelayNs`], reads the 24-bit result with `ADC read` (0x00), and
-//! does the same for D2 (temperature); [`compensate`] turns the pair into 0.01 °C and
+//! does the same for D2 (temperature); [`compensate()`] turns the pair into 0.01 °C and
 //! 0.1 mbar with the datasheet's first- and second-order terms.
 
 use auv_core::units::{DegreesCelsius, Meters, Pascals};
