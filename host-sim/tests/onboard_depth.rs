@@ -110,6 +110,7 @@ fn onboard_devices_are_refused_on_a_link_that_runs_the_node_elsewhere() {
         iface: "vcan0".to_owned(),
         timing: link::Timing::Lockstep,
         timeout: std::time::Duration::from_millis(10),
+        loss_ticks: None,
     };
     assert!(link::open_onboard(&kind, s.preset, s.period, spec).is_err());
 }

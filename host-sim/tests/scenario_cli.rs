@@ -52,6 +52,7 @@ fn bus_timing_options_without_a_bus_are_refused() {
     for extra in [
         &["--mode", "realtime"][..],
         &["--bus-timeout-ms", "500"][..],
+        &["--loss-ticks", "25"][..],
     ] {
         let mut args = vec!["host-sim", "run", "remus_hard_over", "--quiet"];
         args.extend_from_slice(extra);
@@ -59,6 +60,44 @@ fn bus_timing_options_without_a_bus_are_refused() {
         assert!(e.to_string().contains("--bus"), "{extra:?}: {e}");
     }
     assert!(Cli::try_parse_from(["host-sim", "run", "remus_hard_over"]).is_ok());
+}
+
+#[test]
+fn zero_loss_ticks_are_refused_and_a_count_reaches_the_link() {
+    let zero = [
+        "host-sim",
+        "run",
+        "remus_hard_over",
+        "--bus",
+        "vcan0",
+        "--loss-ticks",
+        "0",
+    ];
+    assert!(Cli::try_parse_from(zero).is_err());
+    let cli = Cli::try_parse_from([
+        "host-sim",
+        "run",
+        "remus_hard_over",
+        "--bus",
+        "vcan0",
+        "--loss-ticks",
+        "25",
+    ])
+    .expect("parsed");
+    let host_sim::cli::Command::Run(args) = cli.command else {
+        panic!("not a run: {cli:?}");
+    };
+    assert!(
+        matches!(
+            args.link.kind(),
+            host_sim::link::Kind::Can {
+                loss_ticks: Some(25),
+                ..
+            }
+        ),
+        "{:?}",
+        args.link.kind()
+    );
 }
 
 #[test]

@@ -60,6 +60,11 @@ struct Args {
     /// Send the Heartbeat every N steps [default: 1 s worth of steps].
     #[arg(long)]
     heartbeat_every: Option<u32>,
+    /// Latch LOOP_OVERRUN after this many consecutive overrun steps [default: 3]. A
+    /// shared or emulated machine that stalls for a few periods (the HIL tests' TCG VM)
+    /// needs more; on a vehicle computer keep the default.
+    #[arg(long)]
+    overrun_steps: Option<u32>,
     /// Also write the summary as JSON here.
     #[arg(long)]
     report: Option<PathBuf>,
@@ -101,6 +106,11 @@ fn run(args: &Args) -> Result<()> {
         node_config = node_config
             .with_heartbeat_period(every)
             .map_err(|e| anyhow::anyhow!("--heartbeat-every: {e}"))?;
+    }
+    if let Some(steps) = args.overrun_steps {
+        node_config = node_config
+            .with_overrun_ticks(steps)
+            .map_err(|e| anyhow::anyhow!("--overrun-steps: {e}"))?;
     }
     let mut node = Node::new(config, node_config)
         .map_err(|e| anyhow::anyhow!("preset {}: {e}", args.preset))?;

@@ -187,10 +187,16 @@ pub struct LinkArgs {
     /// Timing over a SocketCAN bus (only with `--bus`: in process there is no wall clock).
     #[arg(long, value_enum, default_value = "lockstep", requires = "bus")]
     pub mode: BusMode,
-    /// Lock-step over SocketCAN: an exchange without an answer for this long fails the run
+    /// Over SocketCAN: in lock-step, an exchange without an answer for this long fails the
+    /// run; in real time, tick 0 waits this long for the autopilot's first Status
     /// [ms; default 2000].
     #[arg(long, requires = "bus")]
     pub bus_timeout_ms: Option<u64>,
+    /// Real time over SocketCAN: exchanges in a row without an actuator frame before the
+    /// autopilot counts as lost [default 3]. Raise it only where the host itself stalls
+    /// (an emulated machine under load).
+    #[arg(long, requires = "bus", value_parser = clap::value_parser!(u32).range(1..))]
+    pub loss_ticks: Option<u32>,
 }
 
 /// The QEMU image's transport.
@@ -247,6 +253,7 @@ impl LinkArgs {
                     crate::link::can::DEFAULT_TIMEOUT,
                     std::time::Duration::from_millis,
                 ),
+                loss_ticks: self.loss_ticks,
             },
         }
     }

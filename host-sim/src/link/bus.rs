@@ -19,8 +19,11 @@
 //! actuator frame received. The firmware steps on its own timer, so that frame answers an
 //! earlier tick; it is returned with the tick of the exchange (the runner's lock-step check)
 //! and the tick it really answered goes into [`LinkStats::lag`]. The simulator's heartbeat
-//! goes out once a second. No actuator frame during 3 exchanges (1 s of grace for the
-//! first) means the autopilot is lost: [`LinkError::Timeout`] (docs/faults.md, row 13).
+//! goes out once a second. Tick 0 waits until the autopilot's Status shows it stepping (up
+//! to the link's timeout: [`LinkError::NotHeard`]), so either end may start first, and
+//! starts half a period after that step, so that sensor frames land mid-period. No
+//! actuator frame during 3 exchanges (1 s of grace for the first) means the autopilot is
+//! lost: [`LinkError::Timeout`] (docs/faults.md, row 13).
 //!
 //! Frames from the autopilot pass the E2E receiver; like the firmware node, frames that
 //! carry time are judged by it first: an actuator frame must answer a tick not older than
@@ -384,6 +387,13 @@ impl<B: WaitBus> BusLink<B> {
         sensor: Option<&protocol::SensorFrame>,
         operator: &[OperatorCommand],
     ) -> Result<ActuatorFrame, LinkError> {
+        if self.start.is_none() {
+            self.await_autopilot()?;
+            // Tick 0 half a period after the autopilot's step: each sensor frame then lands
+            // mid-period, as far as can be from both of the autopilot's deadlines, so that
+            // scheduling jitter does not move it to the neighbouring step.
+            self.start = Some(self.clock.now().saturating_add(self.period / 2));
+        }
         let start = *self.start.get_or_insert_with(|| self.clock.now());
         let deadline = start.saturating_add(self.period.saturating_mul(tick));
         loop {
@@ -436,6 +446,27 @@ impl<B: WaitBus> BusLink<B> {
         });
         self.stats.lag.push(tick.saturating_sub(command.tick));
         Ok(ActuatorFrame { tick, ..command })
+    }
+
+    /// Real time, before tick 0: waits (up to the link's timeout) until the autopilot's
+    /// Status shows it stepping, so that the first sensor frame meets its boot deadline
+    /// however long either process took to start.
+    fn await_autopilot(&mut self) -> Result<(), LinkError> {
+        let give_up = self.clock.now().saturating_add(self.timeout);
+        while self.status.is_none() {
+            self.drain()?;
+            let now = self.clock.now();
+            if self.status.is_some() {
+                break;
+            }
+            if now >= give_up {
+                return Err(LinkError::NotHeard {
+                    waited_ms: u64::try_from(self.timeout.as_millis()).unwrap_or(u64::MAX),
+                });
+            }
+            let _ = self.bus.wait(Some(give_up.saturating_sub(now)));
+        }
+        Ok(())
     }
 
     /// Real time: the autopilot counts as lost after `ticks` exchanges without an actuator

@@ -99,6 +99,12 @@ pub enum LinkError {
         /// The timeout.
         timeout_ms: u64,
     },
+    /// Real time: the autopilot was not heard before the first tick.
+    #[error("no Status frame from the autopilot within {waited_ms} ms: is it running on this bus?")]
+    NotHeard {
+        /// How long the link waited.
+        waited_ms: u64,
+    },
     /// The transport itself failed (socket error, peer gone, ...).
     #[error("link: {0}")]
     Transport(String),
@@ -170,6 +176,9 @@ pub enum Kind {
         timing: Timing,
         /// Lock-step: an exchange without an answer for this long is a fault.
         timeout: std::time::Duration,
+        /// Real time: exchanges without an actuator frame before the autopilot counts as
+        /// lost (`None`: 3, docs/faults.md row 13).
+        loss_ticks: Option<u32>,
     },
     /// The MCU node image under QEMU `mps2-an386`, over a byte stream ([`qemu`]).
     Qemu(qemu::QemuOptions),
@@ -232,7 +241,14 @@ pub fn open(
             iface,
             timing,
             timeout,
-        } => Ok(Box::new(can::open(iface, *timing, period, *timeout)?)),
+            loss_ticks,
+        } => {
+            let link = can::open(iface, *timing, period, *timeout)?;
+            Ok(Box::new(match loss_ticks {
+                Some(ticks) => link.with_loss_ticks(*ticks),
+                None => link,
+            }))
+        }
         Kind::Qemu(options) => Ok(Box::new(qemu::open(options, preset, period)?)),
     }
 }

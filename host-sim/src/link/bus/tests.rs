@@ -176,3 +176,75 @@ fn a_flood_that_never_runs_dry_ends_the_exchange_by_its_timeout() {
         "{error:?}"
     );
 }
+
+fn realtime_link<B: WaitBus>(bus: B) -> BusLink<B> {
+    BusLink::new(
+        bus,
+        "test".into(),
+        Timing::Realtime,
+        0.01,
+        Duration::from_millis(50),
+    )
+    .unwrap()
+}
+
+#[test]
+fn real_time_tick_zero_fails_clearly_when_no_autopilot_is_heard() {
+    let mut link = realtime_link(scripted(|_| Vec::new()));
+    let error = link.exchange(0, Some(&sensor(0)), &[]).unwrap_err();
+    assert_eq!(error, LinkError::NotHeard { waited_ms: 50 });
+    assert!(error.to_string().contains("is it running"), "{error}");
+}
+
+/// An autopilot whose first Status appears only after the link has waited three times.
+struct LateAutopilot {
+    waits: u32,
+    status: Option<Frame>,
+    inbox: Option<Frame>,
+    sent_before_status: u32,
+}
+
+impl Bus for LateAutopilot {
+    fn send(&mut self, _frame: &Frame) -> Result<(), BusError> {
+        if self.status.is_some() {
+            self.sent_before_status += 1;
+        }
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Result<Frame, BusError> {
+        self.inbox.take().ok_or(BusError::WouldBlock)
+    }
+}
+
+impl WaitBus for LateAutopilot {
+    fn wait(&mut self, _timeout: Option<Duration>) -> Result<bool, BusError> {
+        self.waits += 1;
+        if self.waits == 3 {
+            self.inbox = self.status.take();
+        }
+        Ok(self.inbox.is_some())
+    }
+}
+
+#[test]
+fn real_time_tick_zero_waits_for_the_autopilots_status_before_sending() {
+    let status = Transmitter::new()
+        .encode(&Message::Status(Status {
+            tick: 7,
+            ..Status::default()
+        }))
+        .unwrap();
+    let mut link = realtime_link(LateAutopilot {
+        waits: 0,
+        status: Some(status),
+        inbox: None,
+        sent_before_status: 0,
+    });
+    link.exchange(0, Some(&sensor(0)), &[]).unwrap();
+    assert_eq!(link.status().map(|s| s.tick), Some(7));
+    assert_eq!(
+        link.bus.sent_before_status, 0,
+        "frames went out before the autopilot"
+    );
+}
