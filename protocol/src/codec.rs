@@ -25,8 +25,8 @@ use serde::de::DeserializeOwned;
 use crate::e2e::{self, E2eError, HEADER_LEN, MAX_BODY_LEN};
 use crate::id::{MessageKind, Stream};
 use crate::message::{
-    ActuatorFrame, Heartbeat, ManualCommand, Message, ModeRequest, ParamAck, ParamSet, SensorFrame,
-    Setpoint, Status,
+    ActuatorFrame, Heartbeat, ManualCommand, Message, ModeRequest, ParamAck, ParamGet, ParamSet,
+    SensorFrame, Setpoint, Status,
 };
 use auv_bus::Frame;
 use auv_bus::dlc::{self, MAX_FRAME_LEN};
@@ -152,6 +152,7 @@ const _: () = assert!(fits_one_frame::<Setpoint>(), "Setpoint > 64 bytes");
 const _: () = assert!(fits_one_frame::<Status>(), "Status > 64 bytes");
 const _: () = assert!(fits_one_frame::<ParamSet>(), "ParamSet > 64 bytes");
 const _: () = assert!(fits_one_frame::<ParamAck>(), "ParamAck > 64 bytes");
+const _: () = assert!(fits_one_frame::<ParamGet>(), "ParamGet > 64 bytes");
 const _: () = assert!(fits_one_frame::<Heartbeat>(), "Heartbeat > 64 bytes");
 
 /// Largest postcard body of a kind (its `POSTCARD_MAX_SIZE`).
@@ -165,6 +166,7 @@ pub const fn max_body_len(kind: MessageKind) -> usize {
         MessageKind::Status => Status::POSTCARD_MAX_SIZE,
         MessageKind::ParamSet => ParamSet::POSTCARD_MAX_SIZE,
         MessageKind::ParamAck => ParamAck::POSTCARD_MAX_SIZE,
+        MessageKind::ParamGet => ParamGet::POSTCARD_MAX_SIZE,
         MessageKind::Heartbeat => Heartbeat::POSTCARD_MAX_SIZE,
     }
 }
@@ -191,6 +193,7 @@ pub fn encode(message: &Message, counter: u8) -> Result<Frame, EncodeError> {
         Message::Status(m) => write_body(m, body),
         Message::ParamSet(m) => write_body(m, body),
         Message::ParamAck(m) => write_body(m, body),
+        Message::ParamGet(m) => write_body(m, body),
         Message::Heartbeat(m) => write_body(m, body),
     }?;
     let len = HEADER_LEN
@@ -227,6 +230,7 @@ pub fn decode(id: u16, bytes: &[u8]) -> Result<Decoded, DecodeError> {
         MessageKind::Status => read_body(after_header).map(|(m, n)| (Message::Status(m), n)),
         MessageKind::ParamSet => read_body(after_header).map(|(m, n)| (Message::ParamSet(m), n)),
         MessageKind::ParamAck => read_body(after_header).map(|(m, n)| (Message::ParamAck(m), n)),
+        MessageKind::ParamGet => read_body(after_header).map(|(m, n)| (Message::ParamGet(m), n)),
         MessageKind::Heartbeat => read_body(after_header).map(|(m, n)| (Message::Heartbeat(m), n)),
     }?;
     let expected_len = HEADER_LEN

@@ -15,6 +15,7 @@
 //! | 0x040           | Status          | autopilot           | 0xA040           |
 //! | 0x050           | ParamSet        | operator            | 0xA050           |
 //! | 0x051           | ParamAck        | autopilot           | 0xA051           |
+//! | 0x052           | ParamGet        | operator            | 0xA052           |
 //! | 0x700 + node    | Heartbeat       | every node          | 0xA700 + node    |
 //!
 //! Only heartbeats have several producers, so only they carry the node ID in the CAN ID
@@ -39,8 +40,11 @@ pub const SETPOINT_ID: u16 = 0x032;
 pub const STATUS_ID: u16 = 0x040;
 /// Parameter write request.
 pub const PARAM_SET_ID: u16 = 0x050;
-/// Parameter write acknowledgement.
+/// Parameter write or read acknowledgement.
 pub const PARAM_ACK_ID: u16 = 0x051;
+/// Parameter read request (after the acknowledgement: added in protocol 2.1, the older IDs
+/// kept).
+pub const PARAM_GET_ID: u16 = 0x052;
 /// Heartbeat of node 0; node n sends on `HEARTBEAT_BASE_ID + n`.
 pub const HEARTBEAT_BASE_ID: u16 = 0x700;
 /// Largest 11-bit identifier.
@@ -129,13 +133,15 @@ pub enum MessageKind {
     ParamSet,
     /// [`crate::ParamAck`].
     ParamAck,
+    /// [`crate::ParamGet`].
+    ParamGet,
     /// [`crate::Heartbeat`] (one stream per node).
     Heartbeat,
 }
 
 impl MessageKind {
     /// Every kind, in priority order.
-    pub const ALL: [Self; 9] = [
+    pub const ALL: [Self; 10] = [
         Self::Actuator,
         Self::Sensor,
         Self::ModeRequest,
@@ -144,6 +150,7 @@ impl MessageKind {
         Self::Status,
         Self::ParamSet,
         Self::ParamAck,
+        Self::ParamGet,
         Self::Heartbeat,
     ];
 
@@ -158,6 +165,7 @@ impl MessageKind {
             Self::Status => STATUS_ID,
             Self::ParamSet => PARAM_SET_ID,
             Self::ParamAck => PARAM_ACK_ID,
+            Self::ParamGet => PARAM_GET_ID,
             Self::Heartbeat => HEARTBEAT_BASE_ID,
         }
     }
@@ -255,8 +263,8 @@ mod tests {
         let known = (0..=MAX_STANDARD_ID)
             .filter(|&id| Stream::from_can_id(id).is_some())
             .count();
-        // 8 single-producer kinds + 128 heartbeat nodes.
-        assert_eq!(known, 8 + 128);
+        // 9 single-producer kinds + 128 heartbeat nodes.
+        assert_eq!(known, 9 + 128);
         assert_eq!(Stream::from_can_id(0x780), None);
         assert_eq!(Stream::from_can_id(0x011), None);
         assert_eq!(Stream::from_can_id(0xFFFF), None);
@@ -270,7 +278,7 @@ mod tests {
             .collect();
         ids.sort_unstable();
         ids.dedup();
-        assert_eq!(ids.len(), 8 + 128);
+        assert_eq!(ids.len(), 9 + 128);
         assert_eq!(Stream::of(MessageKind::Sensor).data_id(), 0xA020);
     }
 

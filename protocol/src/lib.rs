@@ -25,8 +25,8 @@ pub use codec::{BodyError, DecodeError, Decoded, EncodeError, decode, encode};
 pub use id::{MessageKind, NodeId, Stream};
 pub use message::{
     ActuatorFrame, Heartbeat, LinkCounters, ManualCommand, ManualDemand, Message, Mode,
-    ModeRequest, NodeState, PROTOCOL_VERSION, ParamAck, ParamSet, ParamStatus, ProtocolVersion,
-    SURFACES, SensorFrame, Setpoint, Status, VirtualAxes,
+    ModeRequest, NodeState, PROTOCOL_VERSION, ParamAck, ParamGet, ParamSet, ParamStatus,
+    ProtocolVersion, SURFACES, SensorFrame, Setpoint, Status, VirtualAxes,
 };
 pub use monitor::{E2eStatus, MonitorConfig, StreamCounters, StreamMonitor};
 pub use receiver::{Receiver, RxError};

@@ -128,7 +128,8 @@ pub struct ManualCommand {
     pub rpm: f32,
 }
 
-/// Operator to autopilot: write one parameter. Keys are the firmware's to define.
+/// Operator to autopilot: write one parameter. Keys are the firmware's to define (the
+/// autopilot's are listed in `docs/parameters.md`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, MaxSize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ParamSet {
@@ -138,7 +139,16 @@ pub struct ParamSet {
     pub value: f32,
 }
 
-/// Outcome of a [`ParamSet`].
+/// Operator to autopilot: read one parameter; answered by a [`ParamAck`] with
+/// [`ParamStatus::Read`] and the value in effect (or [`ParamStatus::UnknownKey`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, MaxSize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ParamGet {
+    /// Parameter key.
+    pub key: u16,
+}
+
+/// Outcome of a [`ParamSet`] or [`ParamGet`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, MaxSize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum ParamStatus {
@@ -152,9 +162,14 @@ pub enum ParamStatus {
     NotAllowed,
     /// Writing to persistent storage failed; the old value is still in effect.
     StorageFailed,
+    /// Within the parameter's range, but the whole configuration refuses it (a relation
+    /// with another parameter); the old value is still in effect.
+    Inconsistent,
+    /// The answer to a [`ParamGet`]: the value in effect.
+    Read,
 }
 
-/// Autopilot to operator: answer to a [`ParamSet`].
+/// Autopilot to operator: answer to a [`ParamSet`] or a [`ParamGet`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, MaxSize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ParamAck {
@@ -162,7 +177,8 @@ pub struct ParamAck {
     pub key: u16,
     /// What happened.
     pub status: ParamStatus,
-    /// The value in effect after the request (the old one unless accepted).
+    /// The value in effect after the request (the old one unless accepted; NaN for an
+    /// unknown key).
     pub value: f32,
 }
 
@@ -245,7 +261,7 @@ pub struct ProtocolVersion {
 }
 
 /// The version this crate implements.
-pub const PROTOCOL_VERSION: ProtocolVersion = ProtocolVersion { major: 2, minor: 0 };
+pub const PROTOCOL_VERSION: ProtocolVersion = ProtocolVersion { major: 2, minor: 1 };
 
 /// Every node, periodically (≥ 1 Hz): I am alive, in this state, speaking this version.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, MaxSize)]
@@ -281,6 +297,8 @@ pub enum Message {
     ParamSet(ParamSet),
     /// See [`ParamAck`].
     ParamAck(ParamAck),
+    /// See [`ParamGet`].
+    ParamGet(ParamGet),
     /// See [`Heartbeat`].
     Heartbeat(Heartbeat),
 }
@@ -297,6 +315,7 @@ impl Message {
             Self::Status(_) => MessageKind::Status,
             Self::ParamSet(_) => MessageKind::ParamSet,
             Self::ParamAck(_) => MessageKind::ParamAck,
+            Self::ParamGet(_) => MessageKind::ParamGet,
             Self::Heartbeat(_) => MessageKind::Heartbeat,
         }
     }

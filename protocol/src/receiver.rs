@@ -18,7 +18,7 @@ use crate::monitor::{E2eStatus, MonitorConfig, StreamMonitor};
 pub const MAX_HEARTBEAT_PEERS: usize = 4;
 
 /// Single-producer kinds (all but the heartbeat), each with one stream.
-const SINGLE_STREAMS: usize = 8;
+const SINGLE_STREAMS: usize = 9;
 
 /// Why [`Receiver::receive`] gave no message.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -239,6 +239,7 @@ const fn single_index(kind: MessageKind) -> Option<usize> {
         MessageKind::Status => Some(5),
         MessageKind::ParamSet => Some(6),
         MessageKind::ParamAck => Some(7),
+        MessageKind::ParamGet => Some(8),
         MessageKind::Heartbeat => None,
     }
 }

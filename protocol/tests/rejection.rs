@@ -90,6 +90,7 @@ fn typical_body_len(kind: MessageKind) -> usize {
         MessageKind::Status => 1 + 1 + 1 + 1 + 2 + 6,   // tick 9, mode, 0, 0, 180, six zeros = 12
         MessageKind::ParamSet => 1 + 4,                 // key 3, value = 5
         MessageKind::ParamAck => 1 + 1 + 4,             // key 3, status, value = 6
+        MessageKind::ParamGet => 1,                     // key 3
         MessageKind::Heartbeat => 1 + 1 + 2 + 2,        // node, state, version, uptime 1000 = 6
     }
 }

@@ -4,8 +4,8 @@ mod common;
 
 use protocol::codec::max_frame_len;
 use protocol::{
-    Decoded, Message, MessageKind, Mode, ModeRequest, NodeId, NodeState, ParamAck, ParamStatus,
-    SensorFrame, Setpoint, Status, Stream, decode, encode,
+    Decoded, Message, MessageKind, Mode, ModeRequest, NodeId, NodeState, ParamAck, ParamGet,
+    ParamStatus, SensorFrame, Setpoint, Status, Stream, decode, encode,
 };
 
 #[test]
@@ -73,6 +73,12 @@ fn golden_frames_match_an_independent_implementation() {
         0x00,
     ];
     assert_eq!(frame.payload(), &expected);
+
+    // ParamGet {key: 201}, counter 3, CAN 0x052: key as the varint [C9 01], 5 bytes (the
+    // peers' e2e.py `protect(0x052, 3, varint(201))`).
+    let frame = encode(&Message::ParamGet(ParamGet { key: 201 }), 3).unwrap();
+    assert_eq!(frame.id(), 0x052);
+    assert_eq!(frame.payload(), &[0xf5, 0xaf, 0x03, 0xc9, 0x01]);
 }
 
 #[test]
@@ -97,6 +103,8 @@ fn every_enum_variant_round_trips() {
         ParamStatus::OutOfRange,
         ParamStatus::NotAllowed,
         ParamStatus::StorageFailed,
+        ParamStatus::Inconsistent,
+        ParamStatus::Read,
     ];
     let states = [
         NodeState::Initializing,

@@ -7,7 +7,7 @@ import struct
 
 KNOWN = {0x010: "ActuatorFrame", 0x020: "SensorFrame", 0x030: "ModeRequest",
          0x031: "ManualCommand", 0x032: "Setpoint", 0x040: "Status", 0x050: "ParamSet",
-         0x051: "ParamAck"}
+         0x051: "ParamAck", 0x052: "ParamGet"}
 FD_SIZES = [0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64]
 
 

@@ -445,7 +445,7 @@ fn an_independent_peer_writes_a_parameter_and_gets_its_acknowledgement() {
     let answer = peers::operator(&vcan.iface, &["param", "7", "1.5"]);
     let _ = process.stop();
     let ack: serde_json::Value = serde_json::from_str(answer.trim()).expect("operator.py JSON");
-    // ParamStatus::UnknownKey is variant 1; the core has no runtime parameter yet.
+    // ParamStatus::UnknownKey is variant 1: no parameter has key 7 (docs/parameters.md).
     assert_eq!(ack["crc_ok"], true, "{ack}");
     assert_eq!(ack["key"], 7, "{ack}");
     assert_eq!(ack["status"], 1, "{ack}");

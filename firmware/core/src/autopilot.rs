@@ -155,6 +155,26 @@ impl Autopilot {
         &self.config
     }
 
+    /// Replaces the configuration (a parameter change, [`crate::params::apply`]), keeping
+    /// mode, faults and loop state: the loops read their parameters afresh each step.
+    ///
+    /// # Errors
+    /// [`ConfigError`] when `config` fails [`Config::validate`], or when it changes the tail
+    /// (fin limits and rates) while armed: the allocation is rebuilt only when disarmed. The
+    /// configuration in effect is unchanged then.
+    pub fn reconfigure(&mut self, config: Config) -> Result<(), ConfigError> {
+        config.validate()?;
+        if config.vehicle.tail != self.config.vehicle.tail {
+            if self.mode.is_armed() {
+                return Err(ConfigError::OutOfRange("vehicle.tail"));
+            }
+            self.allocator = Allocator::new(&config.vehicle.tail).map_err(ConfigError::Tail)?;
+            self.limits = VirtualLimits::probe(&self.allocator);
+        }
+        self.config = config;
+        Ok(())
+    }
+
     /// Current mode.
     pub const fn mode(&self) -> Mode {
         self.mode

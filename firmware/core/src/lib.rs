@@ -21,6 +21,7 @@ pub mod estimator;
 pub mod fault;
 pub mod math;
 pub mod mode;
+pub mod params;
 pub mod presets;
 pub mod sample;
 pub mod units;

@@ -25,12 +25,14 @@ pub enum Received {
     Mode(Result<Mode, CommandError>),
     /// A Manual command, applied or refused.
     Manual(Result<(), CommandError>),
-    /// A parameter write; its acknowledgement is queued.
+    /// A parameter write or read; its acknowledgement is queued.
     Param {
         /// The key.
         key: u16,
         /// The answer sent.
         status: ParamStatus,
+        /// An accepted write moved the value: the table wants saving.
+        changed: bool,
     },
     /// The sync source's heartbeat: in lock-step, the end of a simulator tick.
     Sync {
@@ -86,6 +88,10 @@ pub struct StepReport {
     pub had_sensor: bool,
     /// The autopilot's outputs.
     pub outputs: Outputs,
+    /// Parameters changed since the last save and the autopilot is disarmed: the runtime
+    /// should save [`Node::param_values`](super::Node::param_values) (at low priority) and
+    /// call [`Node::params_saved`](super::Node::params_saved).
+    pub save_wanted: bool,
 }
 
 /// Result of draining a bus with [`Node::poll`](super::Node::poll).

@@ -53,6 +53,7 @@
 mod config;
 mod events;
 pub mod onboard;
+mod params;
 #[cfg(test)]
 mod tests;
 pub mod wire;
@@ -63,7 +64,7 @@ pub use onboard::{NoPeripherals, Onboard, OnboardDepth, Peripherals};
 
 use protocol::{
     E2eStatus, Frame, Heartbeat, Message, MessageKind, NodeId, NodeState, PROTOCOL_VERSION,
-    ParamAck, ParamStatus, Receiver, SensorFrame, Stream, Transmitter,
+    Receiver, SensorFrame, Stream, Transmitter,
 };
 
 use crate::wire::NodeHealth;
@@ -118,6 +119,8 @@ pub struct Node {
     status: Option<protocol::Status>,
     /// The operator's heartbeat has been heard (from then on its loss is a fault).
     operator_heard: bool,
+    /// A parameter changed since the runtime last saved the table.
+    params_unsaved: bool,
 }
 
 impl Node {
@@ -146,6 +149,7 @@ impl Node {
             step_time_us: 0,
             status: None,
             operator_heard: false,
+            params_unsaved: false,
         })
     }
 
@@ -206,18 +210,23 @@ impl Node {
                 Received::Manual(result)
             }
             Message::ParamSet(request) => {
-                // The core has no runtime-settable parameter yet: every key is unknown, and
-                // the answer carries NaN for "no value in effect".
-                let status = ParamStatus::UnknownKey;
-                let ack = ParamAck {
-                    key: request.key,
-                    status,
-                    value: f32::NAN,
-                };
+                let (ack, changed) = params::set(&mut self.autopilot, &request);
+                self.params_unsaved |= changed;
+                self.count_refusal(ack.status != protocol::ParamStatus::Accepted);
                 self.queue(&Message::ParamAck(ack));
                 Received::Param {
-                    key: request.key,
-                    status,
+                    key: ack.key,
+                    status: ack.status,
+                    changed,
+                }
+            }
+            Message::ParamGet(request) => {
+                let ack = params::get(&self.autopilot, &request);
+                self.queue(&Message::ParamAck(ack));
+                Received::Param {
+                    key: ack.key,
+                    status: ack.status,
+                    changed: false,
                 }
             }
             Message::Heartbeat(beat) if beat.node == self.config.sync_source => {
@@ -352,6 +361,7 @@ impl Node {
             tick,
             had_sensor: sensor.is_some(),
             outputs,
+            save_wanted: self.params_unsaved && !outputs.mode.is_armed(),
         }
     }
 
@@ -453,6 +463,17 @@ impl Node {
     pub fn uptime_ms(&self) -> u32 {
         let micros = u64::from(self.steps).saturating_mul(u64::from(self.config.period_us()));
         u32::try_from(micros / 1000 % (1_u64 << 32)).unwrap_or(0)
+    }
+
+    /// Every parameter's (key, value) in effect: what the runtime saves when a step reports
+    /// [`StepReport::save_wanted`].
+    pub fn param_values(&self) -> [(u16, f32); auv_core::params::COUNT] {
+        auv_core::params::values(self.autopilot.config())
+    }
+
+    /// The runtime saved [`Node::param_values`]: no save wanted until the next change.
+    pub const fn params_saved(&mut self) {
+        self.params_unsaved = false;
     }
 
     /// The autopilot.

@@ -1,4 +1,6 @@
 use super::*;
+
+mod params;
 use auv_bus::MemoryBus;
 use auv_core::mode::CommandError;
 use auv_core::presets;
@@ -403,24 +405,21 @@ fn commands_are_applied_or_refused_through_the_autopilot() {
 }
 
 #[test]
-fn parameter_writes_are_answered_and_own_kinds_ignored() {
+fn own_kinds_are_ignored() {
     let mut node = node();
-    let mut peers = Peers::new();
-    let set = peers.operator(Message::ParamSet(ParamSet { key: 7, value: 1.0 }));
-    assert_eq!(
-        feed(&mut node, &set, 0),
-        Received::Param {
-            key: 7,
-            status: ParamStatus::UnknownKey
-        }
-    );
-    let out = decode_all(&mut node);
-    assert!(matches!(out.as_slice(), [Message::ParamAck(a)]
-        if a.key == 7 && a.status == ParamStatus::UnknownKey && a.value.is_nan()));
     let foreign = Transmitter::new()
         .encode(&Message::Actuator(protocol::ActuatorFrame::default()))
         .unwrap();
     assert_eq!(feed(&mut node, &foreign, 0), Received::NotForUs);
+    let ack = Transmitter::new()
+        .encode(&Message::ParamAck(protocol::ParamAck {
+            key: 201,
+            status: protocol::ParamStatus::Read,
+            value: 0.0,
+        }))
+        .unwrap();
+    assert_eq!(feed(&mut node, &ack, 0), Received::NotForUs);
+    assert_eq!(node.counters().not_for_us, 2);
 }
 
 #[test]

@@ -255,6 +255,7 @@ fn kind_name(kind: MessageKind) -> &'static str {
         MessageKind::Status => "Status",
         MessageKind::ParamSet => "ParamSet",
         MessageKind::ParamAck => "ParamAck",
+        MessageKind::ParamGet => "ParamGet",
         MessageKind::Heartbeat => "Heartbeat",
     }
 }
@@ -327,6 +328,7 @@ pub fn describe(message: &Message) -> String {
             ),
         },
         Message::ParamSet(p) => write!(text, "ParamSet key={} value={}", p.key, p.value),
+        Message::ParamGet(p) => write!(text, "ParamGet key={}", p.key),
         Message::ParamAck(p) => write!(
             text,
             "ParamAck key={} {:?} value={}",

@@ -4,8 +4,8 @@
 
 use protocol::{
     ActuatorFrame, Heartbeat, LinkCounters, ManualCommand, ManualDemand, Message, MessageKind,
-    Mode, ModeRequest, NodeId, NodeState, PROTOCOL_VERSION, ParamAck, ParamSet, ParamStatus,
-    SensorFrame, Setpoint, Status, VirtualAxes,
+    Mode, ModeRequest, NodeId, NodeState, PROTOCOL_VERSION, ParamAck, ParamGet, ParamSet,
+    ParamStatus, SensorFrame, Setpoint, Status, VirtualAxes,
 };
 
 /// One message per kind at its largest encoding (every varint at its maximum), so that its
@@ -67,9 +67,10 @@ pub fn largest(kind: MessageKind) -> Message {
         }),
         MessageKind::ParamAck => Message::ParamAck(ParamAck {
             key: u16::MAX,
-            status: ParamStatus::StorageFailed,
+            status: ParamStatus::Read,
             value: 0.25,
         }),
+        MessageKind::ParamGet => Message::ParamGet(ParamGet { key: u16::MAX }),
         MessageKind::Heartbeat => Message::Heartbeat(Heartbeat {
             node: NodeId::new(NodeId::MAX).unwrap(),
             state: NodeState::Fault,
@@ -100,6 +101,7 @@ pub fn typical(kind: MessageKind) -> Message {
             ..Status::default()
         }),
         Message::ParamSet(m) => Message::ParamSet(ParamSet { key: 3, ..m }),
+        Message::ParamGet(_) => Message::ParamGet(ParamGet { key: 3 }),
         Message::ParamAck(m) => Message::ParamAck(ParamAck {
             key: 3,
             status: ParamStatus::Accepted,
