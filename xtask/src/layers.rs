@@ -37,6 +37,11 @@ const RULES: &[(&str, &[&str], &str)] = &[
         "a driver knows its chip and the unit types, not the bus, the node or the host",
     ),
     (
+        "auv-params-store",
+        &["protocol", "auv-bus", "auv-core", "auv-node"],
+        "the store keeps (key, value) pairs; what they mean and allow is the core's",
+    ),
+    (
         "auv-node",
         &["auv-linux", "host-sim"],
         "the node is no_std firmware: it never reaches the host crates",

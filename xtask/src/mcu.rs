@@ -37,7 +37,7 @@ const STEP_INSTRUCTION_BUDGET: u64 = 50_000;
 
 /// Every `no_std` crate of the root workspace: each is built for the MCU target, so none can
 /// pull in `std` unnoticed.
-pub const NO_STD_CRATES: [&str; 8] = [
+pub const NO_STD_CRATES: [&str; 9] = [
     "auv-bus",
     "protocol",
     "auv-frame-stream",
@@ -46,6 +46,7 @@ pub const NO_STD_CRATES: [&str; 8] = [
     "auv-trace",
     "auv-board-support",
     "auv-drivers",
+    "auv-params-store",
 ];
 
 /// Builds the `no_std` libraries for the MCU target (keeps std out of every one of them).

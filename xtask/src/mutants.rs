@@ -43,6 +43,7 @@ const FLIGHT: &[(&str, &str)] = &[
     ("auv-node", "firmware/node/src"),
     ("auv-board-support", "firmware/board-support/src"),
     ("auv-drivers", "firmware/drivers/src"),
+    ("auv-params-store", "firmware/params-store/src"),
 ];
 
 /// The host code whose figures a user trusts: host-sim, its manoeuvre figures.

@@ -1,0 +1,144 @@
+//! Flash that is not a parameter store boots to a clear error, never a panic, and the next
+#![allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)] // small test sizes and values
+//! save recovers it.
+
+mod support;
+
+use auv_params_store::{ParamStore, RecordError, StoreError, Table};
+use sequential_storage::cache::Cache;
+use sequential_storage::map::{MapConfig, MapStorage};
+use support::{CutFlash, PAGE};
+
+const RANGE: core::ops::Range<u32> = 0..(4 * PAGE) as u32;
+
+fn entries() -> Vec<(u16, f32)> {
+    vec![(201, 0.3), (209, 0.0), (601, 5.0)]
+}
+
+/// Loads (any answer but a panic), then saves and reads the save back.
+fn boots_then_recovers(image: Vec<u8>) -> Result<Table, StoreError> {
+    let mut store = ParamStore::open(CutFlash::from_image(image), RANGE.clone()).unwrap();
+    let first = store.load_blocking();
+    store.save_blocking(&entries()).unwrap();
+    let flash = store.into_flash().reboot();
+    let mut store = ParamStore::open(flash, RANGE.clone()).unwrap();
+    assert_eq!(
+        store.load_blocking().unwrap().entries.as_slice(),
+        entries().as_slice()
+    );
+    first
+}
+
+/// xorshift64: reproducible noise without a dependency.
+fn noise(seed: u64, len: usize) -> Vec<u8> {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    (0..len)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state as u8
+        })
+        .collect()
+}
+
+#[test]
+fn zeroed_flash_is_reported_and_the_next_save_recovers_it() {
+    let first = boots_then_recovers(vec![0; 4 * PAGE]);
+    assert!(first.is_err(), "{first:?}");
+}
+
+#[test]
+fn random_flash_never_panics_and_the_next_save_recovers_it() {
+    // Noise holds no item whose CRCs check: it reads as "nothing stored" (or corrupted),
+    // never as a table, and the first save erases it (the erased range is then the store).
+    for seed in 0..64 {
+        match boots_then_recovers(noise(seed, 4 * PAGE)) {
+            Ok(table) => assert_eq!(table, Table::default(), "seed {seed}"),
+            Err(error) => assert_ne!(error, StoreError::Flash, "seed {seed}"),
+        }
+    }
+}
+
+#[test]
+fn erased_flash_is_an_empty_table_not_an_error() {
+    assert_eq!(
+        boots_then_recovers(vec![0xFF; 4 * PAGE]),
+        Ok(Table::default())
+    );
+}
+
+/// A map item under the table's key whose bytes are not a record of this layout.
+fn foreign_item(bytes: &[u8]) -> Vec<u8> {
+    let mut map = MapStorage::<u8, _, _>::new(
+        CutFlash::new(4),
+        MapConfig::new(RANGE.clone()),
+        Cache::new_uncached(),
+    );
+    let mut buffer = [0; 512];
+    embassy_futures::block_on(map.store_item(&mut buffer, &auv_params_store::TABLE_KEY, &bytes))
+        .unwrap();
+    map.destroy().0.bytes
+}
+
+#[test]
+fn an_item_of_another_layout_is_refused_with_its_reason() {
+    let first = boots_then_recovers(foreign_item(&[9, 1, 0, 0, 0, 0]));
+    assert_eq!(first, Err(StoreError::Record(RecordError::Format(9))));
+    // Format 1, one entry announced, none present.
+    let first = boots_then_recovers(foreign_item(&[1, 1, 0, 0, 0, 1]));
+    assert_eq!(first, Err(StoreError::Record(RecordError::Length)));
+    let first = boots_then_recovers(foreign_item(&[1, 2]));
+    assert_eq!(first, Err(StoreError::Record(RecordError::Length)));
+}
+
+#[test]
+fn bad_ranges_and_oversized_tables_are_refused() {
+    assert!(matches!(
+        ParamStore::open(CutFlash::new(4), 0..PAGE as u32),
+        Err(StoreError::Range)
+    ));
+    assert!(matches!(
+        ParamStore::open(CutFlash::new(4), 8..(2 * PAGE) as u32 + 8),
+        Err(StoreError::Range)
+    ));
+    let mut store = ParamStore::open(CutFlash::new(4), RANGE.clone()).unwrap();
+    let too_many: Vec<(u16, f32)> = (0..65).map(|k| (k, 1.0)).collect();
+    assert_eq!(
+        store.save_blocking(&too_many),
+        Err(StoreError::Record(RecordError::TooMany))
+    );
+    let most: Vec<(u16, f32)> = (0..64).map(|k| (k, f32::from(k))).collect();
+    assert_eq!(store.save_blocking(&most), Ok(1));
+    assert_eq!(store.save_blocking(&most), Ok(2));
+    assert_eq!(
+        store.load_blocking().unwrap().entries.as_slice(),
+        most.as_slice()
+    );
+    assert_eq!(store.generation(), 2);
+}
+
+#[test]
+fn a_dead_flash_is_a_flash_error() {
+    let mut flash = CutFlash::new(4);
+    flash.budget = Some(0);
+    let mut store = ParamStore::open(flash, RANGE.clone()).unwrap();
+    assert_eq!(store.save_blocking(&entries()), Err(StoreError::Flash));
+    assert_eq!(store.load_blocking(), Err(StoreError::Flash));
+}
+
+#[test]
+fn errors_say_what_is_wrong() {
+    assert_eq!(
+        StoreError::Corrupted.to_string(),
+        "flash contents are not a parameter store"
+    );
+    assert_eq!(
+        StoreError::Record(RecordError::Format(9)).to_string(),
+        "stored record unreadable: Format(9)"
+    );
+    assert_eq!(
+        StoreError::Range.to_string(),
+        "flash range not on page boundaries or under 2 pages"
+    );
+}
