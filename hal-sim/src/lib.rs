@@ -5,6 +5,7 @@ pub mod can;
 pub mod clock;
 pub mod devices;
 pub mod memory;
+pub mod params;
 pub mod runtime;
 pub mod stream;
 

@@ -9,7 +9,7 @@ use auv_bus::Bus;
 use auv_linux::WaitBus;
 use auv_linux::clock::MonotonicClock;
 use auv_linux::memory::{self, MemoryPort};
-use auv_linux::runtime::{self, Ended, Limits};
+use auv_linux::runtime::{self, Ended, Limits, Persistence};
 use auv_node::{Node, NodeConfig};
 use protocol::{Heartbeat, Message, NodeId, NodeState, PROTOCOL_VERSION, SensorFrame, Transmitter};
 
@@ -64,7 +64,14 @@ fn lockstep_steps_once_per_sync_and_answers_every_tick() {
     };
     let runner = thread::spawn(move || {
         let mut node = node();
-        runtime::lockstep::run(&mut node, &mut firmware_end, &MonotonicClock, &limits).unwrap()
+        runtime::lockstep::run(
+            &mut node,
+            &mut firmware_end,
+            &MonotonicClock,
+            &limits,
+            &mut Persistence::new(None),
+        )
+        .unwrap()
     });
     let mut tx = Transmitter::new();
     let mut answered = 0;
@@ -103,8 +110,14 @@ fn lockstep_ends_when_the_simulator_goes_quiet() {
         ..Limits::default()
     };
     let mut node = node();
-    let report =
-        runtime::lockstep::run(&mut node, &mut firmware_end, &MonotonicClock, &limits).unwrap();
+    let report = runtime::lockstep::run(
+        &mut node,
+        &mut firmware_end,
+        &MonotonicClock,
+        &limits,
+        &mut Persistence::new(None),
+    )
+    .unwrap();
     assert_eq!((report.ended, report.steps), (Ended::Idle, 0));
 }
 
@@ -123,6 +136,7 @@ fn realtime_steps_on_its_own_timer_without_any_peer_frame() {
         &MonotonicClock,
         period,
         &limits,
+        &mut Persistence::new(None),
     )
     .unwrap();
     assert_eq!(report.steps, 20);
@@ -155,6 +169,7 @@ fn the_stop_flag_ends_a_realtime_run() {
         &MonotonicClock,
         period,
         &limits,
+        &mut Persistence::new(None),
     )
     .unwrap();
     stopper.join().unwrap();
@@ -173,8 +188,14 @@ fn a_run_of_u32_max_steps_keeps_its_statistics_in_fixed_memory() {
         stop: Arc::clone(&stop),
     };
     let (mut firmware_end, _simulator) = memory::pair();
-    let report =
-        runtime::lockstep::run(&mut node(), &mut firmware_end, &MonotonicClock, &limits).unwrap();
+    let report = runtime::lockstep::run(
+        &mut node(),
+        &mut firmware_end,
+        &MonotonicClock,
+        &limits,
+        &mut Persistence::new(None),
+    )
+    .unwrap();
     assert_eq!(report.ended, Ended::Idle);
 
     let stopper = thread::spawn(move || {
@@ -188,6 +209,7 @@ fn a_run_of_u32_max_steps_keeps_its_statistics_in_fixed_memory() {
         &MonotonicClock,
         Duration::from_millis(1),
         &limits,
+        &mut Persistence::new(None),
     )
     .unwrap();
     stopper.join().unwrap();

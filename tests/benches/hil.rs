@@ -217,6 +217,7 @@ fn lockstep_memory_threads() -> serde_json::Value {
             &mut bus,
             &auv_linux::clock::MonotonicClock,
             &limits,
+            &mut runtime::Persistence::new(None),
         )
         .expect("lock-step runtime")
     });

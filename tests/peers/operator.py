@@ -2,6 +2,7 @@
 
 usage:
   operator.py <iface> param <key> <value>   ParamSet (counter 0), wait for the ParamAck, print it
+  operator.py <iface> get <key>             ParamGet (counter 0), wait for the ParamAck, print it
   operator.py <iface> mode <name>           ModeRequest (counter 0): idle manual autopilot surface reset
   operator.py <iface> bus-off               an error frame reporting bus-off (CAN_ERR_BUSOFF)
   operator.py <iface> garbage <n>           n frames on protocol IDs with broken E2E trailers
@@ -17,7 +18,7 @@ import can
 
 import e2e
 
-PARAM_SET, PARAM_ACK, MODE_REQUEST = 0x050, 0x051, 0x030
+PARAM_SET, PARAM_ACK, PARAM_GET, MODE_REQUEST = 0x050, 0x051, 0x052, 0x030
 MODES = ["idle", "manual", "autopilot", "surface", "reset"]
 
 
@@ -25,6 +26,16 @@ def param(bus, key, value):
     body = e2e.varint(key) + struct.pack("<f", value)
     bus.send(can.Message(arbitration_id=PARAM_SET, is_extended_id=False, is_fd=True,
                          data=e2e.protect(PARAM_SET, 0, body)))
+    return print_ack(bus)
+
+
+def get(bus, key):
+    bus.send(can.Message(arbitration_id=PARAM_GET, is_extended_id=False, is_fd=True,
+                         data=e2e.protect(PARAM_GET, 0, e2e.varint(key))))
+    return print_ack(bus)
+
+
+def print_ack(bus):
     deadline = time.monotonic() + 5.0
     while time.monotonic() < deadline:
         msg = bus.recv(timeout=0.2)
@@ -75,6 +86,8 @@ def main():
     with can.Bus(interface="socketcan", channel=iface, fd=True) as bus:
         if command == "param":
             return param(bus, int(sys.argv[3]), float(sys.argv[4]))
+        if command == "get":
+            return get(bus, int(sys.argv[3]))
         if command == "mode":
             return mode(bus, sys.argv[3])
         if command == "bus-off":

@@ -8,6 +8,11 @@
 //! `host-sim run <scenario> --bus vcan0` as the other end. Real time: steps on its own
 //! fixed-rate timer. On exit (steps reached, idle, SIGTERM/SIGINT) it prints a summary —
 //! counters and timing — on stdout, and as JSON to `--report` if given.
+//!
+//! `--params <file>`: the parameter store on a file (created when missing; 8 KiB, the flash
+//! image of 4 STM32G474 pages). At start the stored table is applied over the preset; an
+//! unreadable one is reported and the preset flies. A `ParamSet` that changes a value is
+//! saved there after the next step that finds the vehicle disarmed.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,7 +24,8 @@ use anyhow::{Context, Result, bail};
 use auv_core::presets::Preset;
 use auv_linux::can::SocketCanBus;
 use auv_linux::clock::MonotonicClock;
-use auv_linux::runtime::{self, Limits, Report};
+use auv_linux::params::{ParamFile, SaveParams};
+use auv_linux::runtime::{self, Limits, Persistence, Report};
 use auv_node::{Node, NodeConfig};
 use clap::{Parser, ValueEnum};
 
@@ -68,6 +74,66 @@ struct Args {
     /// Also write the summary as JSON here.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Keep the parameters in this file (a flash image; created when missing).
+    #[arg(long)]
+    params: Option<PathBuf>,
+}
+
+/// What the parameter file gave at start.
+struct Boot {
+    /// The store, to save to.
+    file: Option<ParamFile>,
+    /// JSON for the report.
+    json: serde_json::Value,
+}
+
+/// The preset's configuration with the stored parameters of `--params` applied.
+fn load_params(args: &Args, preset: &auv_core::Config) -> Result<(auv_core::Config, Boot)> {
+    let Some(path) = &args.params else {
+        return Ok((
+            *preset,
+            Boot {
+                file: None,
+                json: serde_json::Value::Null,
+            },
+        ));
+    };
+    let mut file = ParamFile::open(path).context("--params")?;
+    let (config, json) = match file.load() {
+        Ok(table) => {
+            let (config, restored) = auv_core::params::restore(preset, &table.entries);
+            eprintln!(
+                "autopilot: parameters from {}: generation {}, {} applied, {} refused",
+                path.display(),
+                table.generation,
+                restored.applied,
+                restored.refused
+            );
+            let json = serde_json::json!({
+                "file": path.display().to_string(), "generation": table.generation,
+                "applied": restored.applied, "refused": restored.refused, "error": null,
+            });
+            (config, json)
+        }
+        Err(error) => {
+            eprintln!(
+                "autopilot: parameters in {} unreadable ({error}): flying the preset's",
+                path.display()
+            );
+            let json = serde_json::json!({
+                "file": path.display().to_string(), "generation": 0,
+                "applied": 0, "refused": 0, "error": error.to_string(),
+            });
+            (*preset, json)
+        }
+    };
+    Ok((
+        config,
+        Boot {
+            file: Some(file),
+            json,
+        },
+    ))
 }
 
 fn main() -> ExitCode {
@@ -112,6 +178,7 @@ fn run(args: &Args) -> Result<()> {
             .with_overrun_ticks(steps)
             .map_err(|e| anyhow::anyhow!("--overrun-steps: {e}"))?;
     }
+    let (config, mut boot) = load_params(args, &config)?;
     let mut node = Node::new(config, node_config)
         .map_err(|e| anyhow::anyhow!("preset {}: {e}", args.preset))?;
     let mut bus = SocketCanBus::open(&args.bus)?;
@@ -134,12 +201,15 @@ fn run(args: &Args) -> Result<()> {
         args.preset
     );
     let clock = MonotonicClock;
+    let mut persist = Persistence::new(boot.file.as_mut().map(|file| file as &mut dyn SaveParams));
     let report = match args.mode {
-        Mode::Lockstep => runtime::lockstep::run(&mut node, &mut bus, &clock, &limits),
+        Mode::Lockstep => {
+            runtime::lockstep::run(&mut node, &mut bus, &clock, &limits, &mut persist)
+        }
         Mode::Realtime => {
             MonotonicClock::set_timer_slack(Duration::from_micros(1));
             let period = Duration::from_micros(u64::from(period_us));
-            runtime::realtime::run(&mut node, &mut bus, &clock, period, &limits)
+            runtime::realtime::run(&mut node, &mut bus, &clock, period, &limits, &mut persist)
         }
     }
     .with_context(|| format!("on {}", args.bus))?;
@@ -155,7 +225,10 @@ fn run(args: &Args) -> Result<()> {
         adapter.tx_full
     );
     if let Some(path) = &args.report {
-        let json = summary_json(args, &report, adapter);
+        let mut json = summary_json(args, &report, adapter);
+        json["params"] = boot.json;
+        json["params"]["saves"] = report.param_saves.into();
+        json["params"]["save_errors"] = report.param_save_errors.into();
         std::fs::write(path, format!("{json:#}\n"))
             .with_context(|| format!("write {}", path.display()))?;
     }
@@ -191,6 +264,10 @@ fn summary_text(report: &Report) -> String {
         c.link_down,
         c.tx_dropped,
         c.steps_without_sensor
+    ));
+    text.push_str(&format!(
+        "params: saves={} save_errors={}\n",
+        report.param_saves, report.param_save_errors
     ));
     if let Some(status) = report.status {
         text.push_str(&format!(

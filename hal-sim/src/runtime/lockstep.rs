@@ -5,7 +5,7 @@ use std::time::Duration;
 use auv_bus::BusError;
 use auv_node::Node;
 
-use super::{Ended, Limits, Report, RuntimeError, Samples, micros};
+use super::{Ended, Limits, Persistence, Report, RuntimeError, Samples, micros};
 use crate::WaitBus;
 use crate::clock::Clock;
 
@@ -15,7 +15,8 @@ const WAIT_SLICE: Duration = Duration::from_millis(100);
 const SEND_RETRIES: u32 = 10_000;
 
 /// Runs `node` on `bus` until `limits` end it: steps on every sync, sends what the step
-/// queued. `clock` only times the steps (reported in Status), it never decides anything.
+/// queued, then saves the parameters if the step asks (`persist`). `clock` only times the
+/// steps (reported in Status), it never decides anything.
 ///
 /// # Errors
 /// [`RuntimeError::Bus`] when a send keeps failing.
@@ -24,6 +25,7 @@ pub fn run<B: WaitBus, C: Clock>(
     bus: &mut B,
     clock: &C,
     limits: &Limits,
+    persist: &mut Persistence<'_>,
 ) -> Result<Report, RuntimeError> {
     let mut step_time = Samples::new();
     let mut idle = Duration::ZERO;
@@ -39,11 +41,12 @@ pub fn run<B: WaitBus, C: Clock>(
         if poll.sync {
             idle = Duration::ZERO;
             let started = clock.now();
-            node.step(now);
+            let step = node.step(now);
             deliver(node, bus)?;
             let took = clock.now().saturating_sub(started);
             node.record_timing(micros(took), false);
             step_time.push(took);
+            persist.after_step(node, &step);
             continue;
         }
         if poll.frames > 0 {
@@ -66,7 +69,9 @@ pub fn run<B: WaitBus, C: Clock>(
             }
         }
     };
-    Ok(Report::new(node, ended, &step_time))
+    let mut report = Report::new(node, ended, &step_time);
+    persist.report(&mut report);
+    Ok(report)
 }
 
 /// Sends everything queued, retrying while the transmit queue is full.

@@ -17,7 +17,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use auv_bus::BusError;
-use auv_node::{Node, NodeCounters};
+use auv_node::{Node, NodeCounters, StepReport};
+
+use crate::params::SaveParams;
 use protocol::{LinkCounters, Status};
 
 pub use stats::{Samples, Summary};
@@ -73,6 +75,10 @@ pub struct Report {
     pub link: LinkCounters,
     /// The last Status.
     pub status: Option<Status>,
+    /// Parameter tables saved at the node's request.
+    pub param_saves: u32,
+    /// Saves that failed (the node asks again after the next step).
+    pub param_save_errors: u32,
 }
 
 impl Report {
@@ -86,7 +92,56 @@ impl Report {
             counters: *node.counters(),
             link: node.status().map(|s| s.link).unwrap_or_default(),
             status: node.status(),
+            param_saves: 0,
+            param_save_errors: 0,
         }
+    }
+}
+
+/// Where a run saves the parameters, and what it did.
+pub struct Persistence<'a> {
+    /// The store (`None`: parameters live until the process ends).
+    pub store: Option<&'a mut dyn SaveParams>,
+    /// Saves done.
+    pub saves: u32,
+    /// Saves failed.
+    pub errors: u32,
+}
+
+impl<'a> Persistence<'a> {
+    /// Saving to `store`, if any.
+    pub fn new(store: Option<&'a mut dyn SaveParams>) -> Self {
+        Self {
+            store,
+            saves: 0,
+            errors: 0,
+        }
+    }
+
+    /// After a step (its frames sent: this is the low-priority part of the loop): saves the
+    /// table when the step says a save is wanted, which the node only does while disarmed.
+    pub fn after_step(&mut self, node: &mut Node, step: &StepReport) {
+        let Some(store) = self.store.as_deref_mut() else {
+            return;
+        };
+        if !step.save_wanted {
+            return;
+        }
+        match store.save(&node.param_values()) {
+            Ok(()) => {
+                node.params_saved();
+                self.saves = self.saves.saturating_add(1);
+            }
+            Err(error) => {
+                self.errors = self.errors.saturating_add(1);
+                eprintln!("autopilot: parameter save failed: {error}");
+            }
+        }
+    }
+
+    fn report(&self, report: &mut Report) {
+        report.param_saves = self.saves;
+        report.param_save_errors = self.errors;
     }
 }
 

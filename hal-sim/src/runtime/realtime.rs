@@ -4,7 +4,7 @@ use std::time::Duration;
 
 use auv_node::Node;
 
-use super::{Ended, Limits, Report, RuntimeError, Samples, micros};
+use super::{Ended, Limits, Persistence, Report, RuntimeError, Samples, micros};
 use crate::WaitBus;
 use crate::clock::Clock;
 
@@ -13,7 +13,9 @@ use crate::clock::Clock;
 /// Deadline k is start + k·`period` (start = the first reading plus one period). Until a
 /// deadline, frames are received as they arrive; at the deadline the node steps and its
 /// frames are sent. A step that ends after the next deadline is an overrun: counted, and
-/// the deadlines already passed are skipped (not run late in a burst).
+/// the deadlines already passed are skipped (not run late in a burst). After the step is
+/// timed, the parameters are saved if it asks (`persist`, disarmed only), outside the step's
+/// measured time.
 ///
 /// # Errors
 /// None at present: send failures stay queued in the node and are counted there.
@@ -23,6 +25,7 @@ pub fn run<B: WaitBus, C: Clock>(
     clock: &C,
     period: Duration,
     limits: &Limits,
+    persist: &mut Persistence<'_>,
 ) -> Result<Report, RuntimeError> {
     let mut lateness = Samples::new();
     let mut step_time = Samples::new();
@@ -57,7 +60,7 @@ pub fn run<B: WaitBus, C: Clock>(
         let woke = clock.now();
         lateness.push(woke.saturating_sub(deadline));
         let _ = node.poll(bus, tick);
-        node.step(tick);
+        let step = node.step(tick);
         let _ = node.flush(bus);
         let done = clock.now();
         let took = done.saturating_sub(woke);
@@ -65,6 +68,7 @@ pub fn run<B: WaitBus, C: Clock>(
         let next = deadline.saturating_add(period);
         let overran = done > next;
         node.record_timing(micros(took), overran);
+        persist.after_step(node, &step);
         k = if overran {
             // The first deadline still ahead of `done`.
             let elapsed = done.saturating_sub(start).as_nanos();
@@ -79,6 +83,7 @@ pub fn run<B: WaitBus, C: Clock>(
     let mut report = Report::new(node, ended, &step_time);
     report.lateness = Some(lateness.summary());
     report.missed_deadlines = missed;
+    persist.report(&mut report);
     Ok(report)
 }
 
