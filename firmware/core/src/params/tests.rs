@@ -75,6 +75,23 @@ fn an_accepted_value_reads_back_and_changes_only_its_field() {
 }
 
 #[test]
+fn the_bounds_themselves_are_accepted() {
+    let config = remus100();
+    for (key, value) in [
+        (201, 0.0),
+        (201, 5.0),
+        (601, 1.0),
+        (601, 1000.0),
+        (209, 0.0),
+    ] {
+        assert_eq!(
+            get(&apply(&config, key, value, false).unwrap(), key),
+            Ok(value)
+        );
+    }
+}
+
+#[test]
 fn values_outside_type_or_bounds_are_refused() {
     let config = remus100();
     let gain = param("DEP_GAIN");
