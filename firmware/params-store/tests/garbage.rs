@@ -45,7 +45,7 @@ fn noise(seed: u64, len: usize) -> Vec<u8> {
 #[test]
 fn zeroed_flash_is_reported_and_the_next_save_recovers_it() {
     let first = boots_then_recovers(vec![0; 4 * PAGE]);
-    assert!(first.is_err(), "{first:?}");
+    assert_eq!(first, Err(StoreError::Corrupted));
 }
 
 #[test]
@@ -140,5 +140,71 @@ fn errors_say_what_is_wrong() {
     assert_eq!(
         StoreError::Range.to_string(),
         "flash range not on page boundaries or under 2 pages"
+    );
+}
+
+/// A flash whose 256-byte pages cannot hold the largest record.
+struct TinyPages(Vec<u8>);
+
+impl embedded_storage_async::nor_flash::ErrorType for TinyPages {
+    type Error = core::convert::Infallible;
+}
+
+impl embedded_storage_async::nor_flash::ReadNorFlash for TinyPages {
+    const READ_SIZE: usize = 1;
+    async fn read(&mut self, offset: u32, bytes: &mut [u8]) -> Result<(), Self::Error> {
+        let at = offset as usize;
+        bytes.copy_from_slice(&self.0[at..at + bytes.len()]);
+        Ok(())
+    }
+    fn capacity(&self) -> usize {
+        self.0.len()
+    }
+}
+
+impl embedded_storage_async::nor_flash::NorFlash for TinyPages {
+    const WRITE_SIZE: usize = 8;
+    const ERASE_SIZE: usize = 256;
+    async fn erase(&mut self, from: u32, to: u32) -> Result<(), Self::Error> {
+        self.0[from as usize..to as usize].fill(0xFF);
+        Ok(())
+    }
+    async fn write(&mut self, offset: u32, bytes: &[u8]) -> Result<(), Self::Error> {
+        let at = offset as usize;
+        self.0[at..at + bytes.len()].copy_from_slice(bytes);
+        Ok(())
+    }
+}
+
+#[test]
+fn a_table_larger_than_a_page_is_refused_as_full() {
+    let mut store = ParamStore::open(TinyPages(vec![0xFF; 1024]), 0..1024).unwrap();
+    let most: Vec<(u16, f32)> = (0..64).map(|k| (k, 0.5)).collect();
+    assert_eq!(store.save_blocking(&most), Err(StoreError::Full));
+    assert_eq!(store.save_blocking(&most[..4]), Ok(1));
+    assert_eq!(
+        store.load_blocking().unwrap().entries.as_slice(),
+        &most[..4]
+    );
+}
+
+#[test]
+fn a_read_error_at_boot_never_lets_a_save_erase_the_stored_table() {
+    let mut store = ParamStore::open(CutFlash::new(4), RANGE.clone()).unwrap();
+    store.load_blocking().unwrap();
+    assert_eq!(store.save_blocking(&entries()), Ok(1));
+    let mut flash = store.into_flash().reboot();
+    // The boot's first read fails, then the save's first write does.
+    flash.failing_reads = 1;
+    flash.failing_writes = 1;
+    let mut store = ParamStore::open(flash, RANGE.clone()).unwrap();
+    assert_eq!(store.load_blocking(), Err(StoreError::Flash));
+    assert_eq!(store.save_blocking(&[(201, 0.1)]), Err(StoreError::Flash));
+    let flash = store.into_flash().reboot();
+    let mut store = ParamStore::open(flash, RANGE.clone()).unwrap();
+    let table = store.load_blocking().unwrap();
+    assert_eq!(
+        (table.generation, table.entries.as_slice()),
+        (1, entries().as_slice())
     );
 }

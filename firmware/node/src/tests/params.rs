@@ -58,8 +58,13 @@ fn an_accepted_set_takes_effect_is_acknowledged_and_wants_one_save() {
     assert!(node.param_values().contains(&(201, 0.3)));
     assert!(node.step(1).save_wanted);
     assert!(node.step(2).save_wanted, "wanted until saved");
+    // A second change before the save still wants one save.
+    let _ = decode_all(&mut node);
+    let (_, ack) = set(&mut node, &mut peers, 202, 0.4);
+    assert_eq!(ack.status, ParamStatus::Accepted);
+    assert!(node.step(3).save_wanted);
     node.params_saved();
-    assert!(!node.step(3).save_wanted);
+    assert!(!node.step(4).save_wanted);
     assert_eq!(node.counters().refused_commands, 0);
 }
 

@@ -46,6 +46,10 @@ pub struct CutFlash {
     pub erases: Vec<u32>,
     /// Word writes since the flash was made.
     pub word_writes: u64,
+    /// This many of the next reads fail (a transient driver error).
+    pub failing_reads: u32,
+    /// This many of the next word writes fail (a transient driver error).
+    pub failing_writes: u32,
     dead: bool,
 }
 
@@ -64,6 +68,8 @@ impl CutFlash {
             ops: 0,
             erases: vec![0; pages],
             word_writes: 0,
+            failing_reads: 0,
+            failing_writes: 0,
             dead: false,
         }
     }
@@ -111,6 +117,10 @@ impl ReadNorFlash for CutFlash {
         if self.dead {
             return Err(FlashError::PowerCut);
         }
+        if self.failing_reads > 0 {
+            self.failing_reads -= 1;
+            return Err(FlashError::NotAligned);
+        }
         let start = self.check(offset, bytes.len(), 1)?;
         bytes.copy_from_slice(&self.bytes[start..start + bytes.len()]);
         Ok(())
@@ -144,6 +154,10 @@ impl NorFlash for CutFlash {
         for (index, word) in bytes.chunks_exact(WORD).enumerate() {
             let at = start + index * WORD;
             if self.bytes[at..at + WORD].iter().any(|&b| b != 0xFF) {
+                return Err(FlashError::NotErased);
+            }
+            if self.failing_writes > 0 {
+                self.failing_writes -= 1;
                 return Err(FlashError::NotErased);
             }
             if !self.spend() {
