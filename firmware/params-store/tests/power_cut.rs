@@ -121,29 +121,39 @@ fn a_complete_save_reads_back_after_a_reboot() {
     );
 }
 
-#[test]
-fn wear_and_capacity_figures() {
-    let mut store = open(CutFlash::new(PAGES));
+/// Saves `saves` tables on `pages` pages; (erases per page, double words written).
+fn wear(pages: usize, saves: u32) -> (Vec<u32>, u64) {
+    let range = 0..(pages * PAGE) as u32;
+    let mut store = ParamStore::open(CutFlash::new(pages), range.clone()).unwrap();
     store.load_blocking().unwrap();
-    let saves = 2000_u32;
     for generation in 1..=saves {
         store.save_blocking(&table(generation)).unwrap();
     }
     let flash = store.into_flash();
-    let erases: u32 = flash.erases.iter().sum();
-    let per_page = &flash.erases;
-    let most = *flash.erases.iter().max().unwrap();
-    let least = *flash.erases.iter().min().unwrap();
-    // Pages are used in turn: wear is even within one erase.
-    assert!(most - least <= 1, "{:?}", flash.erases);
-    let saves_per_erase = f64::from(saves) / f64::from(erases);
-    let words_per_save = flash.word_writes as f64 / f64::from(saves);
-    let lifetime = 10_000.0 * f64::from(saves) / f64::from(most);
-    println!(
-        "{saves} saves of {ENTRIES} entries on {PAGES} pages: {erases} erases ({per_page:?} per page), \
-         {saves_per_erase:.2} saves per erase, {words_per_save:.1} double words per save, \
-         {lifetime:.0} saves before a page reaches 10k cycles"
-    );
-    assert!(saves_per_erase > 5.0, "{saves_per_erase}");
-    assert_eq!(load(&flash).generation, saves);
+    let mut reopened = ParamStore::open(flash.reboot(), range).unwrap();
+    assert_eq!(reopened.load_blocking().unwrap().generation, saves);
+    (flash.erases, flash.word_writes)
+}
+
+#[test]
+fn wear_and_capacity_figures() {
+    let saves = 2000_u32;
+    for pages in [PAGES, 2 * PAGES] {
+        let (per_page, word_writes) = wear(pages, saves);
+        let erases: u32 = per_page.iter().sum();
+        let most = *per_page.iter().max().unwrap();
+        let least = *per_page.iter().min().unwrap();
+        // Pages are used in turn: wear is even within one erase.
+        assert!(most - least <= 1, "{per_page:?}");
+        let saves_per_erase = f64::from(saves) / f64::from(erases);
+        let words_per_save = word_writes as f64 / f64::from(saves);
+        let lifetime = 10_000.0 * f64::from(saves) / f64::from(most);
+        println!(
+            "{saves} saves of {ENTRIES} entries on {pages} pages: {erases} erases \
+             ({per_page:?} per page), {saves_per_erase:.2} saves per erase, \
+             {words_per_save:.1} double words per save, \
+             {lifetime:.0} saves before a page reaches 10k cycles"
+        );
+        assert!(saves_per_erase > 5.0, "{saves_per_erase}");
+    }
 }
