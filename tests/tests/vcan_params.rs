@@ -21,6 +21,14 @@ fn autopilot(vcan: &Vcan, name: &str) -> Process {
     hil::start_autopilot(&vcan.iface, &vcan.results, name, &args)
 }
 
+/// The value of an acknowledgement as the f32 it was on the wire (python prints the double).
+fn value(ack: &serde_json::Value) -> f32 {
+    let text = ack["value"].as_str().expect("value as text");
+    #[allow(clippy::cast_possible_truncation)] // a double that came from an f32
+    let value = text.parse::<f64>().expect("a number") as f32;
+    value
+}
+
 fn ack(answer: &str) -> serde_json::Value {
     let ack: serde_json::Value = serde_json::from_str(answer.trim()).expect("operator.py JSON");
     assert_eq!(ack["crc_ok"], true, "{ack}");
@@ -35,17 +43,11 @@ fn a_gain_set_over_the_bus_survives_a_restart_of_the_autopilot() {
     // DEP_GAIN (key 201): remus100 flies 0.4 1/s.
     let mut first = autopilot(&vcan, "autopilot-first");
     let before = ack(&peers::operator(&vcan.iface, &["get", "201"]));
-    assert_eq!(
-        (&before["status"], &before["value"]),
-        (&READ.into(), &"0.4".into()),
-        "{before}"
-    );
+    assert_eq!(before["status"], READ, "{before}");
+    assert_eq!(value(&before).to_bits(), 0.4_f32.to_bits(), "{before}");
     let set = ack(&peers::operator(&vcan.iface, &["param", "201", "0.25"]));
-    assert_eq!(
-        (&set["status"], &set["value"]),
-        (&ACCEPTED.into(), &"0.25".into()),
-        "{set}"
-    );
+    assert_eq!(set["status"], ACCEPTED, "{set}");
+    assert_eq!(value(&set).to_bits(), 0.25_f32.to_bits(), "{set}");
     // Saved after the next step (10 Hz, disarmed): give it a few.
     std::thread::sleep(Duration::from_millis(500));
     let _ = first.stop();
@@ -61,7 +63,7 @@ fn a_gain_set_over_the_bus_survives_a_restart_of_the_autopilot() {
         (&201.into(), &READ.into()),
         "{after}"
     );
-    assert_eq!(after["value"], "0.25", "{after}");
+    assert_eq!(value(&after).to_bits(), 0.25_f32.to_bits(), "{after}");
     assert_eq!(after["len"], 12, "{after}");
     let report = hil::autopilot_report(&vcan.results, "autopilot-second");
     assert_eq!(report["params"]["generation"], 1, "{report:#}");
