@@ -99,7 +99,7 @@ mod tests {
     use protocol::{Message, ParamSet, Transmitter};
 
     #[test]
-    fn the_autopilot_receives_sensors_commands_parameters_and_other_heartbeats() {
+    fn the_autopilot_receives_sensors_commands_parameter_requests_and_other_heartbeats() {
         let ranges = receive_filters(NodeId::AUTOPILOT).unwrap();
         let expected = [
             IdRange {
@@ -113,6 +113,10 @@ mod tests {
             IdRange {
                 first: 0x050,
                 last: 0x050,
+            },
+            IdRange {
+                first: 0x052,
+                last: 0x052,
             },
             IdRange {
                 first: 0x700,

@@ -31,7 +31,7 @@ use crate::clocks::FDCAN_KERNEL_HZ;
 /// Frames the transmit channel holds (the node's outbox holds 8).
 pub const TX_DEPTH: usize = 8;
 /// Frames the receive channel holds between two steps.
-pub const RX_DEPTH: usize = 32;
+pub const RX_DEPTH: usize = 16;
 
 /// The transmit channel.
 static TX_FRAMES: StaticCell<TxFdBuf<TX_DEPTH>> = StaticCell::new();

@@ -15,7 +15,7 @@ use embassy_time::{Instant, Timer};
 
 use crate::can::{FdcanBus, RX_DEPTH};
 use crate::onboard::{Fins, Sensors};
-use crate::shared::{self, Snapshot};
+use crate::shared::{self, SaveRequest, Snapshot};
 
 /// Runs `node` on `bus` for ever, with the on-board `sensors` read in each step and the
 /// step's surface angles on `fins`.
@@ -27,6 +27,7 @@ pub async fn run(mut node: Node, mut bus: FdcanBus, mut sensors: Sensors, mut fi
         return;
     };
     let mut snapshot = Snapshot::default();
+    let mut saving = Saving::default();
     loop {
         Timer::at(Instant::from_micros(deadlines.deadline_us())).await;
         let woke = Instant::now();
@@ -47,6 +48,47 @@ pub async fn run(mut node: Node, mut bus: FdcanBus, mut sensors: Sensors, mut fi
         snapshot.missed = deadlines.missed();
         snapshot.worst_step_us = snapshot.worst_step_us.max(took_us);
         shared::publish(snapshot);
+        saving.follow(&mut node, report.save_wanted);
+    }
+}
+
+/// The parameter save the control loop has asked thread mode for.
+#[derive(Default)]
+struct Saving {
+    /// The last request published, until thread mode has saved it.
+    pending: Option<SaveRequest>,
+    /// Requests published so far.
+    seq: u32,
+}
+
+impl Saving {
+    /// Publishes the node's values while it wants them saved (a new request when they
+    /// changed since the last one), and tells the node once thread mode saved the latest.
+    fn follow(&mut self, node: &mut Node, save_wanted: bool) {
+        if let Some(pending) = self.pending
+            && shared::last_saved() == pending.seq
+        {
+            // Saved, unless a change came after the request: then the node still wants
+            // a save and the next step publishes the new values.
+            if node.param_values() == pending.values {
+                node.params_saved();
+            }
+            self.pending = None;
+        }
+        if !save_wanted {
+            return;
+        }
+        let values = node.param_values();
+        if self.pending.is_some_and(|pending| pending.values == values) {
+            return;
+        }
+        self.seq = self.seq.wrapping_add(1).max(1);
+        let request = SaveRequest {
+            seq: self.seq,
+            values,
+        };
+        self.pending = Some(request);
+        shared::request_save(request);
     }
 }
 

@@ -1,8 +1,8 @@
 //! # The STM32G474RE vehicle board image
 //!
 //! The autopilot node (`auv_node::Node`) on FDCAN1 ([`can`]), stepped at its configured
-//! period by a high-priority task ([`control`]); flash, logging and parameter work run in
-//! thread mode below it ([`background`]). Wiring, flashing, bit timing and priorities:
+//! period by a high-priority task ([`control`]); parameter saves ([`params`], only while
+//! disarmed) and logging run in thread mode below it ([`background`]). Wiring, flashing, bit timing and priorities:
 //! the board README. Nothing of this has run on hardware yet: it is built and size-checked.
 #![no_std]
 #![no_main]
@@ -12,6 +12,7 @@ mod can;
 mod clocks;
 mod control;
 mod onboard;
+mod params;
 mod shared;
 mod stack;
 
@@ -66,7 +67,25 @@ async fn main(spawner: Spawner) {
             return;
         }
     };
-    let node = match Node::new(config.preset.config(), config.node) {
+    let (store, table) = params::open(p.FLASH).await;
+    let vehicle = match table {
+        Ok(table) => {
+            let (vehicle, restored) =
+                auv_core::params::restore(&config.preset.config(), &table.entries);
+            defmt::info!(
+                "parameters: generation {=u32}, {} applied, {} refused",
+                table.generation,
+                restored.applied,
+                restored.refused
+            );
+            vehicle
+        }
+        Err(error) => {
+            defmt::error!("parameters not loaded ({}): the preset's defaults", error);
+            config.preset.config()
+        }
+    };
+    let node = match Node::new(vehicle, config.node) {
         Ok(node) => node,
         Err(error) => {
             defmt::error!("vehicle configuration refused: {}; staying disarmed", error);
@@ -109,7 +128,7 @@ async fn main(spawner: Spawner) {
         Ok(task) => control.spawn(task),
         Err(_) => defmt::error!("control task already running"),
     }
-    match background::run() {
+    match background::run(store) {
         Ok(task) => spawner.spawn(task),
         Err(_) => defmt::error!("background task already running"),
     }

@@ -1,10 +1,15 @@
-//! What the control loop tells the low-priority work: a snapshot after every step.
+//! What the control loop and the low-priority work tell each other.
 //!
-//! Written by the high-priority control task, read by thread mode, under a critical
-//! section (a few words copied: it never holds up the control step measurably).
+//! - a [`Snapshot`] after every step (control → thread mode);
+//! - a [`SaveRequest`] while the node wants its parameters saved (control → thread mode),
+//!   and the sequence number of the last request saved (thread mode → control).
+//!
+//! Each is a few hundred bytes at most, copied under a critical section.
 
 use core::cell::Cell;
+use core::sync::atomic::{AtomicU32, Ordering};
 
+use auv_core::params::COUNT;
 use embassy_sync::blocking_mutex::Mutex;
 use embassy_sync::blocking_mutex::raw::CriticalSectionRawMutex;
 
@@ -25,6 +30,15 @@ pub struct Snapshot {
     pub link_down: u32,
 }
 
+/// The parameter values the node asked to save.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SaveRequest {
+    /// Request number (1, 2, ...: 0 is "none saved yet").
+    pub seq: u32,
+    /// Every parameter's (key, value) in effect when asked.
+    pub values: [(u16, f32); COUNT],
+}
+
 static SNAPSHOT: Mutex<CriticalSectionRawMutex, Cell<Snapshot>> = Mutex::new(Cell::new(Snapshot {
     steps: 0,
     // Until the first step says otherwise, treat the vehicle as armed: no flash work.
@@ -35,6 +49,11 @@ static SNAPSHOT: Mutex<CriticalSectionRawMutex, Cell<Snapshot>> = Mutex::new(Cel
     link_down: 0,
 }));
 
+static SAVE: Mutex<CriticalSectionRawMutex, Cell<Option<SaveRequest>>> =
+    Mutex::new(Cell::new(None));
+
+static SAVED: AtomicU32 = AtomicU32::new(0);
+
 /// Publishes the control loop's latest state.
 pub fn publish(snapshot: Snapshot) {
     SNAPSHOT.lock(|cell| cell.set(snapshot));
@@ -43,4 +62,24 @@ pub fn publish(snapshot: Snapshot) {
 /// The latest state.
 pub fn latest() -> Snapshot {
     SNAPSHOT.lock(Cell::get)
+}
+
+/// Asks thread mode to save `request` (replacing an older request not yet taken).
+pub fn request_save(request: SaveRequest) {
+    SAVE.lock(|cell| cell.set(Some(request)));
+}
+
+/// The latest save request.
+pub fn save_request() -> Option<SaveRequest> {
+    SAVE.lock(Cell::get)
+}
+
+/// Thread mode saved request `seq`.
+pub fn saved(seq: u32) {
+    SAVED.store(seq, Ordering::Release);
+}
+
+/// The last request saved (0: none).
+pub fn last_saved() -> u32 {
+    SAVED.load(Ordering::Acquire)
 }
