@@ -68,13 +68,14 @@ fn run_onto_a_full_disk_is_an_error() {
 }
 
 /// A capture with one good sensor frame, optionally followed by a line that is not a frame.
-fn log(with_error: bool) -> std::path::PathBuf {
+/// `name` keeps the tests' files apart: they run in parallel and each removes its own.
+fn log(name: &str, with_error: bool) -> std::path::PathBuf {
     let mut tx = protocol::Transmitter::new();
     let frame = tx
         .encode(&protocol::Message::Sensor(protocol::SensorFrame::default()))
         .expect("encode");
     let hex: String = frame.payload().iter().map(|b| format!("{b:02X}")).collect();
-    let path = temp(if with_error { "bad.log" } else { "good.log" });
+    let path = temp(&format!("{name}.log"));
     let mut file = File::create(&path).expect("log");
     writeln!(file, "(1.000000) vcan0 {:03X}##0{hex}", frame.id()).expect("write");
     if with_error {
@@ -85,7 +86,7 @@ fn log(with_error: bool) -> std::path::PathBuf {
 
 #[test]
 fn decode_onto_a_full_disk_is_an_error() {
-    let path = log(false);
+    let path = log("full-disk", false);
     let mut command = host_sim();
     command.arg("decode").arg(&path);
     let out = into_full_disk(command);
@@ -96,7 +97,7 @@ fn decode_onto_a_full_disk_is_an_error() {
 
 #[test]
 fn decode_exits_non_zero_when_the_log_had_errors_unless_allowed() {
-    let (good, bad) = (log(false), log(true));
+    let (good, bad) = (log("good", false), log("bad", true));
     let status = |path: &std::path::Path, allow: bool| {
         let mut command = host_sim();
         command.args(["decode", "--quiet"]).arg(path);
