@@ -109,6 +109,32 @@ pub fn bin(name: &str) -> PathBuf {
     path
 }
 
+/// The release build of the workspace binary `name`, for runs that must keep real time in
+/// the TCG VM (a debug plant is slower than real time there): in `AUV_RELEASE_BIN_DIR`, else
+/// `target/release/`.
+///
+/// # Panics
+/// When it is not there, with the command that builds it.
+pub fn release_bin(name: &str) -> PathBuf {
+    let dir = env("AUV_RELEASE_BIN_DIR").map_or_else(
+        || {
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("..")
+                .join("target")
+                .join("release")
+        },
+        PathBuf::from,
+    );
+    let path = dir.join(name);
+    assert!(
+        path.is_file(),
+        "{} not found: build it with `cargo build --release -p auv-linux -p host-sim --bins` \
+         (or set AUV_RELEASE_BIN_DIR)",
+        path.display()
+    );
+    path
+}
+
 /// `name` on PATH (can-utils, python), or the bare name (the error comes when run).
 pub fn tool(name: &str) -> PathBuf {
     std::env::var_os("PATH")
@@ -334,16 +360,39 @@ pub fn wait_for_text(path: &Path, needle: &str, timeout: Duration) -> bool {
 /// # Panics
 /// When it does not report itself started within 60 s.
 pub fn start_autopilot(iface: &str, dir: &Path, name: &str, args: &[&str]) -> Process {
+    start_autopilot_with(&[], &bin("autopilot"), iface, dir, name, args)
+}
+
+/// [`start_autopilot`] of the binary `program`, started through `launcher` (`["chrt", "-f",
+/// "50"]`: a real-time priority, as a vehicle computer runs its control loop) when not empty.
+///
+/// # Panics
+/// When it does not report itself started within 60 s.
+pub fn start_autopilot_with(
+    launcher: &[&str],
+    program: &Path,
+    iface: &str,
+    dir: &Path,
+    name: &str,
+    args: &[&str],
+) -> Process {
     let log = dir.join(format!("{name}.log"));
     let report = dir.join(format!("{name}.json"));
-    let mut all = vec![
+    let mut all: Vec<String> = launcher.iter().skip(1).map(|a| (*a).to_owned()).collect();
+    if !launcher.is_empty() {
+        all.push(program.display().to_string());
+    }
+    all.extend([
         "--bus".to_owned(),
         iface.to_owned(),
         "--report".to_owned(),
         report.display().to_string(),
-    ];
+    ]);
     all.extend(args.iter().map(|a| (*a).to_owned()));
-    let process = Process::spawn(name, &bin("autopilot"), &all, &log);
+    let started = launcher
+        .first()
+        .map_or_else(|| program.to_path_buf(), |first| tool(first));
+    let process = Process::spawn(name, &started, &all, &log);
     assert!(
         wait_for_text(&log, "autopilot: node 1 on", Duration::from_secs(60)),
         "the autopilot did not start: {}",

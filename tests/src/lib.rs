@@ -3,5 +3,6 @@
 
 pub mod hil;
 pub mod mcu;
+pub mod netem;
 pub mod peers;
 pub mod scenarios;

@@ -68,13 +68,16 @@ impl Candump {
 /// The protocol message on one line of a candump log, if it holds a frame that decodes
 /// (markers, error frames and rejected frames give `None`).
 pub fn decode_line(line: &str) -> Option<protocol::Message> {
+    decode_frame(line).map(|decoded| decoded.message)
+}
+
+/// [`decode_line`] with the stream and E2E counter of the frame.
+pub fn decode_frame(line: &str) -> Option<protocol::Decoded> {
     let frame = host_sim::decode::parse::parse_line(line).ok()??;
     let host_sim::decode::parse::Payload::Data { id, data, .. } = frame.payload else {
         return None;
     };
-    protocol::decode(u16::try_from(id).ok()?, &data)
-        .ok()
-        .map(|decoded| decoded.message)
+    protocol::decode(u16::try_from(id).ok()?, &data).ok()
 }
 
 /// The protocol messages of a candump log, in bus order.

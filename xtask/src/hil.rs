@@ -2,7 +2,8 @@
 //!
 //! 1. Build on the host: every test binary of `integration-tests`
 //!    (`cargo test -p integration-tests --no-run --message-format=json`) and the workspace's
-//!    binaries (`cargo build --bins`, for tests that spawn `autopilot`/`host-sim` processes).
+//!    binaries (`cargo build --bins`, for tests that spawn `autopilot`/`host-sim` processes;
+//!    `cargo build --release` of both for the real-time flights with the plant).
 //! 2. Next to vcan (natively, or in the VM): the smoke checks, then each test binary with
 //!    `--test-threads=1` (vcan is one shared bus) and the environment below.
 //!
@@ -15,6 +16,7 @@
 //! | `AUV_HIL_WHERE` | `vm` or `native` (timing figures from the VM are VM figures) |
 //! | `AUV_VCAN_ECHO` | `1` when vcan was loaded with `echo=1` (netem fault injection works) |
 //! | `AUV_BIN_DIR` | the host build's binaries (`autopilot`, `host-sim`, ...) |
+//! | `AUV_RELEASE_BIN_DIR` | their release build, for real-time runs with the plant |
 //! | `AUV_PYTHON` | a Python with python-can (an independent bus peer) |
 //! | `AUV_REPO` | the repository root (read-only inside the VM) |
 //!
@@ -50,6 +52,7 @@ pub fn run(repo: &Repo, force_vm: bool) -> Result<()> {
     let tools = crate::setup::find(repo)?;
     let binaries = build_test_binaries(repo)?;
     let bin_dir = build_workspace_binaries(repo)?;
+    let release_bin_dir = build_release_binaries(repo)?;
     let place = vcan::decide(force_vm)?;
 
     let results = repo.hil_dir("hil")?;
@@ -58,6 +61,10 @@ pub fn run(repo: &Repo, force_vm: bool) -> Result<()> {
     }
     let mut env = vcan::base_env(repo, &tools, &place)?;
     env.insert("AUV_BIN_DIR".into(), bin_dir.display().to_string());
+    env.insert(
+        "AUV_RELEASE_BIN_DIR".into(),
+        release_bin_dir.display().to_string(),
+    );
     let mut steps = vec![Step::Smoke];
     for binary in &binaries {
         steps.push(Step::Run {
@@ -143,6 +150,14 @@ fn build_workspace_binaries(repo: &Repo) -> Result<PathBuf> {
     let sh = repo.shell()?;
     cmd!(sh, "cargo build --bins").run()?;
     Ok(repo.target_dir()?.join("debug"))
+}
+
+/// Builds the release `autopilot` and `host-sim` (real-time runs with the plant: a debug
+/// plant is slower than real time in the TCG VM); returns their directory.
+fn build_release_binaries(repo: &Repo) -> Result<PathBuf> {
+    let sh = repo.shell()?;
+    cmd!(sh, "cargo build --release -p auv-linux -p host-sim --bins").run()?;
+    Ok(repo.target_dir()?.join("release"))
 }
 
 #[cfg(test)]
