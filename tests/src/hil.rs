@@ -88,25 +88,15 @@ pub fn results_dir(test: &str) -> PathBuf {
 /// # Panics
 /// When it is not there, with the command that builds it.
 pub fn bin(name: &str) -> PathBuf {
-    let dir = env("AUV_BIN_DIR").map_or_else(
-        || {
-            let exe = std::env::current_exe().expect("current_exe");
-            // target/<profile>/deps/<test> -> target/<profile>
-            exe.parent()
-                .and_then(Path::parent)
-                .map(Path::to_path_buf)
-                .expect("test binary directory")
-        },
-        PathBuf::from,
-    );
-    let path = dir.join(name);
-    assert!(
-        path.is_file(),
-        "{} not found: build it with `cargo build -p auv-linux -p host-sim --bins` \
-         (or set AUV_BIN_DIR)",
-        path.display()
-    );
-    path
+    let beside_this_test = || {
+        let exe = std::env::current_exe().expect("current_exe");
+        // target/<profile>/deps/<test> -> target/<profile>
+        exe.parent()
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+            .expect("test binary directory")
+    };
+    built(name, "AUV_BIN_DIR", beside_this_test, "")
 }
 
 /// The release build of the workspace binary `name`, for runs that must keep real time in
@@ -116,20 +106,23 @@ pub fn bin(name: &str) -> PathBuf {
 /// # Panics
 /// When it is not there, with the command that builds it.
 pub fn release_bin(name: &str) -> PathBuf {
-    let dir = env("AUV_RELEASE_BIN_DIR").map_or_else(
-        || {
-            Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join("target")
-                .join("release")
-        },
-        PathBuf::from,
-    );
-    let path = dir.join(name);
+    let release = || {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("..")
+            .join("target")
+            .join("release")
+    };
+    built(name, "AUV_RELEASE_BIN_DIR", release, "--release ")
+}
+
+/// `name` in the directory `variable` names, else in `default()`; `profile` is the cargo
+/// flag that builds it, for the message.
+fn built(name: &str, variable: &str, default: impl FnOnce() -> PathBuf, profile: &str) -> PathBuf {
+    let path = env(variable).map_or_else(default, PathBuf::from).join(name);
     assert!(
         path.is_file(),
-        "{} not found: build it with `cargo build --release -p auv-linux -p host-sim --bins` \
-         (or set AUV_RELEASE_BIN_DIR)",
+        "{} not found: build it with `cargo build {profile}-p auv-linux -p host-sim --bins` \
+         (or set {variable})",
         path.display()
     );
     path
