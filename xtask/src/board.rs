@@ -73,12 +73,49 @@ pub fn build(repo: &Repo) -> Result<PathBuf> {
     println!("board: image with {}", toolchain.describe());
     let target_dir = repo.board_target_dir()?;
     let sh = repo.shell()?;
-    toolchain.build_release(&sh, &repo.board_dir(), &target_dir)?;
+    sh.change_dir(repo.board_dir());
+    // Panic locations put source paths into flash: mapped to fixed names, the image (and
+    // ci/expected/board/sizes.txt) does not depend on where the checkout or the cargo
+    // registry lives.
+    let cargo_home = std::env::var("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|_| std::env::var("HOME").map(|home| PathBuf::from(home).join(".cargo")))
+        .context("neither CARGO_HOME nor HOME is set")?;
+    let remap = format!(
+        "target.{THUMB_TARGET}.rustflags=[\"--remap-path-prefix={}=/auv\", \
+         \"--remap-path-prefix={}=/cargo\"]",
+        repo.root().display(),
+        cargo_home.display()
+    );
+    toolchain
+        .cargo(&sh, &["build", "--release", "--target-dir"])
+        .arg(&target_dir)
+        .arg("--config")
+        .arg(remap)
+        .run()?;
     let elf = target_dir.join(THUMB_TARGET).join("release").join(IMAGE);
     if !elf.is_file() {
         bail!("the build did not produce {}", elf.display());
     }
     Ok(elf)
+}
+
+/// Fails when the image holds the checkout's own path: its size (the expected figures)
+/// would then depend on where the repository was cloned.
+fn refuse_checkout_paths(repo: &Repo, elf: &Path) -> Result<()> {
+    let bytes = std::fs::read(elf).with_context(|| format!("read {}", elf.display()))?;
+    let root = repo.root().display().to_string();
+    if contains(&bytes, root.as_bytes()) {
+        bail!(
+            "{} holds the path {root}: the build's --remap-path-prefix did not apply",
+            elf.display()
+        );
+    }
+    Ok(())
+}
+
+fn contains(haystack: &[u8], needle: &[u8]) -> bool {
+    !needle.is_empty() && haystack.windows(needle.len()).any(|w| w == needle)
 }
 
 /// `board build`: builds, prints the figures, fails over budget.
@@ -91,6 +128,7 @@ pub fn build_and_size(repo: &Repo) -> Result<()> {
 /// `board check` (the CI stage) / `board bless`: build, budgets, expected figures.
 pub fn check(repo: &Repo, bless: bool) -> Result<()> {
     let elf = build(repo)?;
+    refuse_checkout_paths(repo, &elf)?;
     let figures = measure(&elf)?;
     check_budgets(&figures)?;
     expected::check_in(
@@ -191,6 +229,14 @@ fn section_in(output: &str, start: u64, end: u64) -> Result<Option<String>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_path_inside_an_image_is_found_and_an_absent_one_is_not() {
+        let image = b"\x00\x01/work/main/firmware/params-store/src/lib.rs\x00";
+        assert!(contains(image, b"/work/main"));
+        assert!(!contains(image, b"/home/ci/auv"));
+        assert!(!contains(image, b""));
+    }
 
     #[test]
     fn symbols_are_read_from_nm() {
