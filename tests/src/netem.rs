@@ -138,7 +138,8 @@ pub fn autopilot_window(stream: Stream) -> Option<u8> {
         MessageKind::ModeRequest
         | MessageKind::ManualCommand
         | MessageKind::Setpoint
-        | MessageKind::ParamSet => Some(config.operator.max_delta_counter()),
+        | MessageKind::ParamSet
+        | MessageKind::ParamGet => Some(config.operator.max_delta_counter()),
         MessageKind::Heartbeat
             if stream.node == Some(NodeId::OPERATOR) || stream.node == Some(NodeId::SIMULATOR) =>
         {

@@ -33,8 +33,8 @@ use protocol::{
 
 /// Thresholds and sizes of this file.
 struct Options {
-    /// Control rate of the peer-driven runs (10 Hz: the VM's jitter of tens of ms stays well
-    /// inside the half period the peer keeps between its frame and the step).
+    /// Control rate of the peer-driven runs (10 Hz: the peer answers each Status about a
+    /// period before the next step, so the VM's jitter of tens of ms stays well inside it).
     peer_rate_hz: u32,
     /// Steps flown under loss in the peer-driven runs.
     lossy_steps: u32,
@@ -53,7 +53,8 @@ struct Options {
     /// and then, which is not what these tests are about (10 steps: 100 ms at 100 Hz, 1 s at
     /// 10 Hz). The flood test judges the period by the deadlines missed instead.
     overrun_steps: &'static str,
-    /// Steps the loop may fall short of wall time × rate over a flight (a few VM stalls).
+    /// Deadlines the loop may miss during the flood flight, in % of its steps (a few VM
+    /// stalls; a loop held by the flood misses every deadline of it).
     missing_steps_percent: f64,
     run_timeout: Duration,
 }
