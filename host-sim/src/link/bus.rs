@@ -264,7 +264,7 @@ impl<B: WaitBus> BusLink<B> {
         }))
     }
 
-    /// Handles every frame waiting now.
+    /// Handles the frames waiting now, up to [`DRAIN_BUDGET`].
     fn drain(&mut self) -> Result<(), LinkError> {
         // Bounded, so that a flood faster than we decode cannot hold the caller past its
         // deadline (the callers loop on the clock and drain again).
