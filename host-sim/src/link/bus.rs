@@ -387,14 +387,18 @@ impl<B: WaitBus> BusLink<B> {
         sensor: Option<&protocol::SensorFrame>,
         operator: &[OperatorCommand],
     ) -> Result<ActuatorFrame, LinkError> {
-        if self.start.is_none() {
-            self.await_autopilot()?;
-            // Tick 0 half a period after the autopilot's step: each sensor frame then lands
-            // mid-period, as far as can be from both of the autopilot's deadlines, so that
-            // scheduling jitter does not move it to the neighbouring step.
-            self.start = Some(self.clock.now().saturating_add(self.period / 2));
-        }
-        let start = *self.start.get_or_insert_with(|| self.clock.now());
+        let start = match self.start {
+            Some(start) => start,
+            None => {
+                self.await_autopilot()?;
+                // Tick 0 half a period after the autopilot's step: each sensor frame then
+                // lands mid-period, as far as can be from both of the autopilot's deadlines,
+                // so that scheduling jitter does not move it to the neighbouring step.
+                let start = self.clock.now().saturating_add(self.period / 2);
+                self.start = Some(start);
+                start
+            }
+        };
         let deadline = start.saturating_add(self.period.saturating_mul(tick));
         loop {
             self.drain()?;
@@ -453,12 +457,12 @@ impl<B: WaitBus> BusLink<B> {
     /// however long either process took to start.
     fn await_autopilot(&mut self) -> Result<(), LinkError> {
         let give_up = self.clock.now().saturating_add(self.timeout);
-        while self.status.is_none() {
+        loop {
             self.drain()?;
-            let now = self.clock.now();
             if self.status.is_some() {
-                break;
+                return Ok(());
             }
+            let now = self.clock.now();
             if now >= give_up {
                 return Err(LinkError::NotHeard {
                     waited_ms: u64::try_from(self.timeout.as_millis()).unwrap_or(u64::MAX),
@@ -466,7 +470,6 @@ impl<B: WaitBus> BusLink<B> {
             }
             let _ = self.bus.wait(Some(give_up.saturating_sub(now)));
         }
-        Ok(())
     }
 
     /// Real time: the autopilot counts as lost after `ticks` exchanges without an actuator
