@@ -570,11 +570,18 @@ fn one_percent_loss_and_delay_with_the_plant_still_meet_the_heading_figures() {
     assert_counters_match(&report, &netem::expected(&frames, &netem::autopilot_window));
 }
 
-/// Frames of a capture (`candump -L`) with CAN ID `id` (three hex digits).
-fn count_id(capture: &Path, id: &str) -> u64 {
+/// Frames of a capture (`candump -L`) with each CAN ID of `ids` (three hex digits), read
+/// in one pass (a flood's capture runs to megabytes).
+fn count_ids<const N: usize>(capture: &Path, ids: [&str; N]) -> [u64; N] {
     let text = fs::read_to_string(capture).expect("read capture");
-    let needle = format!(" {id}#");
-    text.lines().filter(|l| l.contains(&needle)).count() as u64
+    let needles = ids.map(|id| format!(" {id}#"));
+    let mut counts = [0; N];
+    for line in text.lines() {
+        for (count, needle) in counts.iter_mut().zip(&needles) {
+            *count += u64::from(line.contains(needle.as_str()));
+        }
+    }
+    counts
 }
 
 #[test]
@@ -593,6 +600,7 @@ fn a_flood_of_frames_keeps_the_loop_on_period_and_is_counted() {
         .len()
         .to_string();
     let sensor_id = format!("{:03X}", protocol::id::SENSOR_ID);
+    let flood_id = sensor_id.clone();
     let flood = move |iface: String| {
         std::thread::sleep(Duration::from_secs(OPTIONS.flood_start_s));
         let cangen = hil::tool("cangen");
@@ -613,7 +621,7 @@ fn a_flood_of_frames_keeps_the_loop_on_period_and_is_counted() {
                 "-i",
                 "-f",
                 "-I",
-                &sensor_id,
+                &flood_id,
                 "-L",
                 &sensor_len,
                 "-D",
@@ -628,9 +636,7 @@ fn a_flood_of_frames_keeps_the_loop_on_period_and_is_counted() {
     // The control loop at a real-time priority, as on a vehicle computer.
     let launcher = ["chrt", "-f", "50"];
     let (summary, csv, report, capture) = fly_realtime(&vcan, "flight", &launcher, flood);
-    let unknown = count_id(&capture, "001");
-    let sensor_id = format!("{:03X}", protocol::id::SENSOR_ID);
-    let on_sensor_id = count_id(&capture, &sensor_id);
+    let [unknown, on_sensor_id] = count_ids(&capture, ["001", &sensor_id]);
     let modes = modes_and_faults(&csv);
     let link = &report["link"];
     let line = format!(
