@@ -13,6 +13,25 @@ fn scenario(name: &str) -> Scenario {
     Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The marks of a zig-zag up to its start: armed at tick 3, the first rudder (−0.17 rad)
+/// at 10 s.
+fn zigzag_start() -> Vec<Mark> {
+    vec![
+        Mark {
+            tick: 3,
+            time: 0.03,
+            kind: MarkKind::Armed,
+        },
+        Mark {
+            tick: 1000,
+            time: 10.0,
+            kind: MarkKind::Start {
+                rudder: Some(-0.17),
+            },
+        },
+    ]
+}
+
 #[test]
 fn a_track_on_an_exact_circle_gives_its_radius_rate_drift_and_speed_loss() {
     // Straight north at 1.5 m/s until t = 10 s, then an exact circle of R = 8 m to starboard
@@ -121,20 +140,7 @@ fn zigzag_overshoots_are_read_after_each_execute() {
         first + 8.0,
         first + 12.0,
     ];
-    let mut marks = vec![
-        Mark {
-            tick: 3,
-            time: 0.03,
-            kind: MarkKind::Armed,
-        },
-        Mark {
-            tick: 1000,
-            time: 10.0,
-            kind: MarkKind::Start {
-                rudder: Some(-0.17),
-            },
-        },
-    ];
+    let mut marks = zigzag_start();
     for (i, &t) in times.iter().enumerate() {
         let rudder = if i % 2 == 0 { 0.17 } else { -0.17 };
         marks.push(Mark {
@@ -219,20 +225,7 @@ fn a_zigzag_cut_short_is_warned_of_and_its_last_overshoot_runs_to_the_last_recor
                 r
             })
             .collect();
-        let mut marks = vec![
-            Mark {
-                tick: 3,
-                time: 0.03,
-                kind: MarkKind::Armed,
-            },
-            Mark {
-                tick: 1000,
-                time: 10.0,
-                kind: MarkKind::Start {
-                    rudder: Some(-0.17),
-                },
-            },
-        ];
+        let mut marks = zigzag_start();
         marks.extend(executes.iter().map(|&time| Mark {
             tick: 0,
             time,
