@@ -100,6 +100,7 @@ fn sigint_keeps_a_flushed_partial_log_and_no_earlier_results() {
         .arg("--out")
         .arg(&out)
         .arg("--quiet")
+        .args(["--bus", "memory", "--capture"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -137,7 +138,11 @@ fn sigint_keeps_a_flushed_partial_log_and_no_earlier_results() {
     names.sort();
     assert_eq!(
         names,
-        ["day.partial.csv", "day.partial.summary.json"],
+        [
+            "day.partial.candump.log",
+            "day.partial.csv",
+            "day.partial.summary.json"
+        ],
         "{stderr}"
     );
     let summary: serde_json::Value = serde_json::from_str(
@@ -155,6 +160,25 @@ fn sigint_keeps_a_flushed_partial_log_and_no_earlier_results() {
     let log = std::fs::read_to_string(out.join("day.partial.csv")).unwrap();
     assert_eq!(log.lines().count() as u64, 1 + ticks);
     assert!(log.ends_with('\n'));
+    // The capture too: its last frame is the autopilot's answer to the last tick logged.
+    let capture = std::fs::read_to_string(out.join("day.partial.candump.log")).unwrap();
+    assert!(capture.ends_with('\n'));
+    let last_actuator = capture
+        .lines()
+        .filter_map(
+            |l| match host_sim::decode::parse::parse_line(l).unwrap()?.payload {
+                host_sim::decode::parse::Payload::Data { id, data, .. } => {
+                    protocol::decode(u16::try_from(id).ok()?, &data).ok()
+                }
+                _ => None,
+            },
+        )
+        .filter_map(|d| match d.message {
+            protocol::Message::Actuator(a) => Some(a.tick),
+            _ => None,
+        })
+        .next_back();
+    assert_eq!(last_actuator.map(u64::from), Some(ticks - 1));
 
     // A complete run afterwards replaces the partial set.
     std::fs::write(

@@ -292,6 +292,10 @@ pub struct RunArgs {
     /// The run of `--campaign` to replay.
     #[arg(long, requires = "campaign")]
     pub index: Option<u64>,
+    /// Also write every bus frame, as it crossed the bus, to `<name>.candump.log`
+    /// (candump's log format, simulated time; docs/logs.md): needs `--bus`.
+    #[arg(long, requires = "bus")]
+    pub capture: bool,
 }
 
 /// `host-sim list`.

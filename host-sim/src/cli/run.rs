@@ -30,6 +30,8 @@ pub struct Outputs {
     pub summary: PathBuf,
     /// Plot files (SVG, PNG), if drawn.
     pub plots: Vec<PathBuf>,
+    /// The candump capture of the bus frames (`--capture`).
+    pub capture: Option<PathBuf>,
 }
 
 /// `path` itself if it exists, else `scenarios/<path>.toml` of the crate.
@@ -48,7 +50,7 @@ pub fn resolve_scenario(path: &Path) -> PathBuf {
 struct Watch<'a> {
     bar: ProgressBar,
     period: f64,
-    log: Option<crate::log::CsvStream>,
+    log: Option<crate::log::Logs>,
     /// Records made (and given to the log).
     ticks: u32,
     /// Set by SIGINT/SIGTERM: the run stops before the next tick.
@@ -114,7 +116,8 @@ pub fn run_scenario_reported(
     progress: bool,
     log: Option<&Path>,
 ) -> anyhow::Result<(RunOutput, Summary, Option<link::FinishReport>)> {
-    run_scenario_stoppable(scenario, computer, progress, log, None).map_err(|failed| failed.error)
+    let logs = crate::log::LogFiles::csv(log);
+    run_scenario_stoppable(scenario, computer, progress, &logs, None).map_err(|failed| failed.error)
 }
 
 /// A run that did not finish.
@@ -128,7 +131,7 @@ fn run_scenario_stoppable(
     scenario: &Scenario,
     computer: &mut dyn link::FlightComputer,
     progress: bool,
-    log: Option<&Path>,
+    logs: &crate::log::LogFiles,
     stop: Option<&AtomicBool>,
 ) -> Result<(RunOutput, Summary, Option<link::FinishReport>), Failed> {
     let failed = |error: anyhow::Error| Failed { error, ticks: 0 };
@@ -148,17 +151,11 @@ fn run_scenario_stoppable(
     } else {
         ProgressBar::hidden()
     };
-    let stream = log
-        .map(|p| {
-            crate::log::CsvStream::create(p)
-                .with_context(|| format!("cannot write {}", p.display()))
-        })
-        .transpose()
-        .map_err(failed)?;
+    let stream = crate::log::Logs::open(logs, computer).map_err(failed)?;
     let mut watch = Watch {
         bar,
         period: scenario.period,
-        log: stream,
+        log: Some(stream),
         ticks: 0,
         stop,
     };
@@ -173,12 +170,7 @@ fn run_scenario_stoppable(
     watch.bar.finish_and_clear();
     // The log is flushed whether the run finished or not: a failed run keeps every tick it
     // simulated.
-    let flushed = match (watch.log.take(), log) {
-        (Some(stream), Some(p)) => stream
-            .finish()
-            .with_context(|| format!("cannot write {}", p.display())),
-        _ => Ok(()),
-    };
+    let flushed = watch.log.take().map_or(Ok(()), crate::log::Logs::finish);
     let ticks = watch.ticks;
     let (out, finished) = match (result, flushed) {
         (Ok(done), Ok(())) => done,
@@ -203,9 +195,18 @@ struct FileSet {
 }
 
 /// The complete set's suffixes.
-const COMPLETE: [&str; 5] = ["csv", "summary.json", "svg", "png", "link.json"];
+const COMPLETE: [&str; 6] = [
+    "csv",
+    "candump.log",
+    "summary.json",
+    "svg",
+    "png",
+    "link.json",
+];
+/// The logs written while the run goes on: a stopped run keeps them as `partial.<suffix>`.
+const LOGS: [&str; 2] = ["csv", "candump.log"];
 /// A stopped run's set.
-const PARTIAL: [&str; 2] = ["partial.csv", "partial.summary.json"];
+const PARTIAL: [&str; 3] = ["partial.csv", "partial.candump.log", "partial.summary.json"];
 
 impl FileSet {
     /// The final file `<name>.<suffix>`.
@@ -256,22 +257,27 @@ impl FileSet {
     }
 
     /// The run stopped after `ticks` of `total`: the earlier run's files go, the flushed
-    /// log of what was simulated becomes `<name>.partial.csv` beside
-    /// `<name>.partial.summary.json`, which says why.
+    /// logs of what was simulated become `<name>.partial.csv` (`.partial.candump.log`)
+    /// beside `<name>.partial.summary.json`, which says why. Returns the partial logs.
     fn keep_partial(
         &self,
         scenario: &Scenario,
         ticks: u32,
         reason: &str,
-    ) -> anyhow::Result<PathBuf> {
+    ) -> anyhow::Result<Vec<PathBuf>> {
         for suffix in COMPLETE.into_iter().chain(PARTIAL) {
             Self::remove(&self.path(suffix))?;
         }
-        let log = self.path("partial.csv");
-        let temp_log = self.temp("csv");
-        if temp_log.exists() {
-            Self::rename(&temp_log, &log)?;
+        let mut logs = Vec::new();
+        for suffix in LOGS {
+            let temp_log = self.temp(suffix);
+            if temp_log.exists() {
+                let log = self.path(&format!("partial.{suffix}"));
+                Self::rename(&temp_log, &log)?;
+                logs.push(log);
+            }
         }
+        let name = |p: &PathBuf| p.file_name().map(|n| n.to_string_lossy().into_owned());
         for suffix in COMPLETE {
             Self::remove(&self.temp(suffix))?;
         }
@@ -286,12 +292,13 @@ impl FileSet {
             "ticks": scenario.ticks,
             "simulated_s": scenario.time(ticks),
             "duration_s": scenario.duration(),
-            "log": log.file_name().map(|n| n.to_string_lossy().into_owned()),
+            "log": logs.first().filter(|p| p.extension().is_some_and(|e| e == "csv")).and_then(name),
+            "logs": logs.iter().filter_map(name).collect::<Vec<_>>(),
         });
         let path = self.path("partial.summary.json");
         std::fs::write(&path, format!("{summary:#}\n"))
             .with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(log)
+        Ok(logs)
     }
 }
 
@@ -365,11 +372,17 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
         options.log = Some(dir.join(format!("{name}.defmt")));
     }
     let mut computer = open(&scenario, &kind)?;
+    let logs = crate::log::LogFiles {
+        csv: Some(files.temp("csv")),
+        capture: args
+            .capture
+            .then(|| (files.temp("candump.log"), interface(&kind))),
+    };
     let ran = run_scenario_stoppable(
         &scenario,
         computer.as_mut(),
         !args.quiet,
-        Some(&files.temp("csv")),
+        &logs,
         Some(&stop),
     );
     drop(computer);
@@ -377,14 +390,15 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
         Ok(done) => done,
         Err(Failed { error, ticks }) => {
             let reason = format!("{error:#}");
-            let log = files.keep_partial(&scenario, ticks, &reason)?;
+            let logs = files.keep_partial(&scenario, ticks, &reason)?;
+            let kept: Vec<String> = logs.iter().map(|p| p.display().to_string()).collect();
             eprintln!(
                 "stopped after {ticks} of {} ticks ({:.2} s of {} s simulated): kept in {} \
                  and its partial.summary.json",
                 scenario.ticks,
                 scenario.time(ticks),
                 scenario.duration(),
-                log.display()
+                kept.join(", ")
             );
             return Err(error);
         }
@@ -392,6 +406,7 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
     let wall = started.elapsed().as_secs_f64();
     let log = files.path("csv");
     let json = files.path("summary.json");
+    let capture = args.capture.then(|| files.path("candump.log"));
     let written = write_results(args, &scenario, &files, &out, &summary, finished.as_ref());
     if let Err(error) = written {
         let reason = format!("{error:#}");
@@ -423,6 +438,9 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
             log.display(),
             json.display()
         ));
+        if let Some(p) = &capture {
+            text.push_str(&format!("  capture {}\n", p.display()));
+        }
         for p in &plots {
             text.push_str(&format!("  plot {}\n", p.display()));
         }
@@ -435,7 +453,17 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
         log,
         summary: json,
         plots,
+        capture,
     })
+}
+
+/// The interface name a capture's lines carry for `kind`.
+fn interface(kind: &link::Kind) -> String {
+    match kind {
+        link::Kind::Can { iface, .. } => iface.clone(),
+        link::Kind::Qemu(_) => "qemu".to_owned(),
+        _ => "memory".to_owned(),
+    }
 }
 
 /// The summary, the plots and the link's report, each under its temporary name.

@@ -41,6 +41,7 @@ use protocol::{
     PROTOCOL_VERSION, Receiver, Status, Transmitter,
 };
 
+use super::tap::{Direction, Tap};
 use super::{FlightComputer, LinkError, OperatorCommand};
 
 /// Sensor frames remembered for real-time latencies (a few periods' worth is enough).
@@ -138,6 +139,8 @@ pub struct BusLink<B: WaitBus> {
     loss_ticks: u32,
     start: Option<Duration>,
     stats: LinkStats,
+    /// Where a copy of every frame goes, when tapped ([`FlightComputer::tap`]).
+    tap: Option<Tap>,
 }
 
 /// Sends `frame`, retrying for up to `timeout` while the transmit queue is full.
@@ -208,6 +211,7 @@ impl<B: WaitBus> BusLink<B> {
             loss_ticks: 3,
             start: None,
             stats: LinkStats::default(),
+            tap: None,
         })
     }
 
@@ -238,6 +242,9 @@ impl<B: WaitBus> BusLink<B> {
             .map_err(|e| LinkError::Transport(format!("encode {:?}: {e}", message.kind())))?;
         send(&mut self.bus, &frame, self.timeout)?;
         self.stats.sent += 1;
+        if let Some(tap) = &self.tap {
+            tap.push(Direction::Sent, &frame);
+        }
         Ok(())
     }
 
@@ -270,7 +277,12 @@ impl<B: WaitBus> BusLink<B> {
         // deadline (the callers loop on the clock and drain again).
         for _ in 0..DRAIN_BUDGET {
             match self.bus.receive() {
-                Ok(frame) => self.accept(&frame),
+                Ok(frame) => {
+                    if let Some(tap) = &self.tap {
+                        tap.push(Direction::Received, &frame);
+                    }
+                    self.accept(&frame);
+                }
                 Err(BusError::WouldBlock) => return Ok(()),
                 Err(BusError::Unsupported) => self.stats.unsupported += 1,
                 Err(BusError::LinkDown) => {
@@ -503,6 +515,11 @@ impl<B: WaitBus> FlightComputer for BusLink<B> {
             Timing::Realtime => "real time",
         };
         format!("autopilot node over {} ({timing})", self.name)
+    }
+
+    fn tap(&mut self, tap: Tap) -> bool {
+        self.tap = Some(tap);
+        true
     }
 }
 

@@ -15,6 +15,7 @@ pub mod in_process;
 pub mod memory;
 pub mod onboard;
 pub mod qemu;
+pub mod tap;
 
 pub use bus::{BusLink, Timing};
 pub use in_process::InProcess;
@@ -146,6 +147,12 @@ pub trait FlightComputer {
     /// leak probe), when it reads its own: the runner sets them from the plant every tick.
     fn board(&self) -> Option<&auv_linux::devices::SimBoard> {
         None
+    }
+
+    /// Hands every frame this flight computer sends and receives from now on to `tap`;
+    /// false when there is no bus to tap (the in-process core).
+    fn tap(&mut self, _tap: tap::Tap) -> bool {
+        false
     }
 }
 

@@ -42,6 +42,10 @@ impl FlightComputer for Onboard {
         self.link.status()
     }
 
+    fn tap(&mut self, tap: super::tap::Tap) -> bool {
+        self.link.tap(tap)
+    }
+
     fn describe(&self) -> String {
         self.link.describe()
     }

@@ -640,6 +640,10 @@ impl FlightComputer for QemuLink {
         self.link.status()
     }
 
+    fn tap(&mut self, tap: super::tap::Tap) -> bool {
+        self.link.tap(tap)
+    }
+
     fn describe(&self) -> String {
         format!("{} ({})", self.link.describe(), self.elf.display())
     }

@@ -6,6 +6,11 @@
 //! the flight computer commanded, `sensor_` = what it was sent, `sp_` = the operator's
 //! setpoint; empty = absent):
 
+pub mod candump;
+mod logs;
+
+pub use logs::{LogFiles, Logs};
+
 use crate::analysis::Summary;
 use crate::runner::Record;
 use std::io::{self, Write};
