@@ -26,6 +26,10 @@ pub struct Record {
     pub sensor: Option<protocol::SensorFrame>,
     /// The actuator frame received.
     pub command: protocol::ActuatorFrame,
+    /// The surface commands the plant's servos read from the autopilot's PWM outputs
+    /// (`[onboard] fins = "pwm"`), rad, in place of the frame's; `None`: from the frame.
+    /// Not written to the CSV log (the frame's commands are).
+    pub pwm_surfaces: Option<[f64; MAX_SURFACES]>,
     /// Virtual (δa, δs, δr) of the commanded surfaces (the preset's allocator, inverse map), rad.
     pub virtual_command: [f32; 3],
     /// The setpoint the operator last sent, if any.

@@ -8,42 +8,25 @@
 //! (about 0.02 Pa at 2.5 bar, 0.002 mm). The closed loop carries that input difference
 //! through the depth, pitch and plane loops; the trajectories must stay within one count.
 
+mod common;
+
 use auv_core::fault::FaultFlags;
 use host_sim::link::{self, Kind};
-use host_sim::runner::{self, Record, RunOptions};
-use host_sim::scenario::Scenario;
-use std::path::PathBuf;
+
+const SCENARIO: &str = "remus_depth_step_i2c.toml";
 
 /// One count of the MS5837-30BA (10 Pa) in metres of sea water.
 const COUNT_M: f64 = 10.0 / (1025.0 * 9.806_65);
 
-fn scenario() -> Scenario {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join("remus_depth_step_i2c.toml");
-    Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn fly(s: &Scenario) -> Vec<Record> {
-    let mut computer = match &s.onboard {
-        Some(o) => link::open_onboard(&Kind::InProcess, s.preset, s.period, o.spec),
-        None => link::open(&Kind::InProcess, s.preset, s.period),
-    }
-    .expect("link");
-    runner::run(s, computer.as_mut(), RunOptions::default(), &mut |_| {})
-        .expect("run")
-        .records
-}
-
 #[test]
 fn i2c_depth_flies_the_step_like_the_sensor_frame_within_one_count() {
-    let mut i2c = scenario();
+    let mut i2c = common::scenario(SCENARIO);
     let leak = i2c.onboard.and_then(|o| o.leak_tick).expect("a leak tick");
     // Up to the leak: 60 s, the step at 10 s and 50 s of settling.
     i2c.ticks = leak;
     let mut can = i2c.clone();
     can.onboard = None;
-    let (a, b) = (fly(&i2c), fly(&can));
+    let (a, b) = (common::fly(&i2c), common::fly(&can));
     assert_eq!(a.len(), b.len());
     let worst = a
         .iter()
@@ -57,15 +40,7 @@ fn i2c_depth_flies_the_step_like_the_sensor_frame_within_one_count() {
     );
     assert!(worst <= COUNT_M, "{worst} m");
     // Both reach the new depth and neither latched a fault.
-    for run in [&a, &b] {
-        let last = run.last().unwrap();
-        assert!(
-            (last.position[2] - 15.0).abs() < 0.1,
-            "{}",
-            last.position[2]
-        );
-        assert_eq!(last.faults, 0);
-    }
+    common::assert_settled_at(&[&a, &b], 15.0);
     // The I²C run really used its own depth: the node differs from the sensor-frame run.
     assert!(
         worst > 0.0,
@@ -75,10 +50,10 @@ fn i2c_depth_flies_the_step_like_the_sensor_frame_within_one_count() {
 
 #[test]
 fn a_tripped_leak_latches_leak_and_surfaces_after_the_debounce() {
-    let s = scenario();
+    let s = common::scenario(SCENARIO);
     let onboard = s.onboard.expect("[onboard]");
     let leak = onboard.leak_tick.expect("a leak tick");
-    let records = fly(&s);
+    let records = common::fly(&s);
     let first = records
         .iter()
         .find(|r| r.faults & FaultFlags::LEAK.bits() != 0)
@@ -104,7 +79,7 @@ fn a_tripped_leak_latches_leak_and_surfaces_after_the_debounce() {
 
 #[test]
 fn onboard_devices_are_refused_on_a_link_that_runs_the_node_elsewhere() {
-    let s = scenario();
+    let s = common::scenario(SCENARIO);
     let spec = s.onboard.unwrap().spec;
     let kind = Kind::Can {
         iface: "vcan0".to_owned(),

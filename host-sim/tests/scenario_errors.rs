@@ -298,3 +298,22 @@ fn a_surface_the_preset_commands_but_the_vehicle_lacks_is_refused() {
     assert_eq!(e.field(), Some("preset"), "{e}");
     assert!(e.to_string().contains("surface 3"), "{e}");
 }
+
+#[test]
+fn onboard_fins_must_be_can_or_pwm_and_pwm_needs_every_calibration() {
+    let m = error(&format!("{GOOD}\n[onboard]\nfins = \"servo\"\n"));
+    assert!(m.contains("onboard.fins") && m.contains("\"pwm\""), "{m}");
+    let s = load(&format!("{GOOD}\n[onboard]\nfins = \"pwm\"\n")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(s.onboard.and_then(|o| o.spec.fins).is_some());
+    // The generic torpedo's file has no [[fin_pwm]].
+    let torpedo = GOOD
+        .replace("remus100.toml", "generic_torpedo.toml")
+        .replace("preset = \"remus100\"", "preset = \"generic_torpedo\"");
+    let m = error(&format!("{torpedo}\n[onboard]\nfins = \"pwm\"\n"));
+    assert!(m.contains("[[fin_pwm]]") && m.contains("surface 0"), "{m}");
+    assert!(load(&format!("{torpedo}\n[onboard]\nfins = \"can\"\n")).is_ok());
+    let m = error(&format!(
+        "{GOOD}\n[onboard]\nfins = \"pwm\"\npwm_max_duty = 0\n"
+    ));
+    assert!(m.contains("onboard.pwm_max_duty"), "{m}");
+}

@@ -26,8 +26,8 @@ pub enum CalibrationError {
 }
 
 /// How one servo turns a surface angle into a pulse width: the pulse at 0 rad, the
-/// slope, the direction, and the limits of both, one per surface. (Where a vehicle keeps
-/// them is the board's configuration; no vehicle file carries them yet.)
+/// slope, the direction, and the limits of both, one per surface. (A vehicle keeps them
+/// in its configuration: host-sim's vehicle file `[[fin_pwm]]`.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ServoCalibration {

@@ -60,7 +60,7 @@ pub mod wire;
 
 pub use config::{NodeConfig, NodeConfigError};
 pub use events::{NodeCounters, Poll, Received, StepReport};
-pub use onboard::{NoPeripherals, Onboard, OnboardDepth, Peripherals};
+pub use onboard::{FinPwm, NoPeripherals, Onboard, OnboardDepth, Peripherals, WithFins};
 
 use protocol::{
     E2eStatus, Frame, Heartbeat, Message, MessageKind, NodeId, NodeState, PROTOCOL_VERSION,
@@ -314,7 +314,7 @@ impl Node {
 
     /// [`Self::step`] on a board with peripherals of its own: they are read once, before
     /// the core steps ([`onboard`]: an on-board depth replaces the frame's, a leak raises
-    /// `LEAK`).
+    /// `LEAK`), and given the surface commands after it (PWM fin servos).
     pub fn step_with<P: Peripherals>(&mut self, now: u32, peripherals: &mut P) -> StepReport {
         let board = peripherals.read();
         if board.leak == auv_drivers::leak::Leak::Wet {
@@ -333,6 +333,7 @@ impl Node {
             nav: onboard::apply(sensor.as_ref().map(wire::nav_sample), board.depth),
         };
         let outputs = self.autopilot.step(&inputs, self.dt);
+        peripherals.actuate(&outputs.surfaces);
         // Polling counts the stream timeouts reported in Status.
         let _ = self.receiver.poll(Stream::of(MessageKind::Sensor), now);
         let _ = self

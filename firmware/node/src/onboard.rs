@@ -6,9 +6,16 @@
 //! per step, before the core steps: an on-board depth replaces the depth of the sensor
 //! frame's sample (a failed reading drops the sample, which the core counts towards
 //! `SENSOR_STALE`), and a wet leak detector raises `FaultFlags::LEAK` on that step.
+//! [`Peripherals::actuate`] is called once per step, after the core stepped, with the
+//! surface commands: a board with PWM fin servos ([`fins`]) drives them there.
 
+pub mod fins;
+
+pub use fins::{FinPwm, WithFins};
+
+use auv_core::actuation::allocation::MAX_SURFACES;
 use auv_core::sample::NavSample;
-use auv_core::units::Meters;
+use auv_core::units::{Meters, Radians};
 use auv_drivers::depth::DepthConversion;
 use auv_drivers::leak::{Leak, LeakDetector};
 use auv_drivers::ms5837::Ms5837;
@@ -57,10 +64,17 @@ pub fn apply(nav: Option<NavSample>, depth: OnboardDepth) -> Option<NavSample> {
     }
 }
 
-/// The board's peripherals, read once per step.
+/// The board's peripherals, read once per step before the core steps and given the
+/// surface commands once after it.
 pub trait Peripherals {
     /// Reads every peripheral.
     fn read(&mut self) -> Onboard;
+
+    /// Drives the board's own actuators (PWM fin servos) to this step's surface commands;
+    /// a board without any ignores them.
+    fn actuate(&mut self, surfaces: &[Radians; MAX_SURFACES]) {
+        let _ = surfaces;
+    }
 }
 
 /// A board without peripherals of its own.

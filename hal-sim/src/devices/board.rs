@@ -1,15 +1,17 @@
-//! One simulated autopilot board: an MS5837 on its I²C, a leak probe on an input, one
-//! virtual clock; the plant's end sets the water, the firmware's end is the node's
-//! [`DepthAndLeak`] peripherals over the real drivers.
+//! One simulated autopilot board: an MS5837 on its I²C, a leak probe on an input, fin
+//! servos on PWM outputs when fitted, one virtual clock; the plant's end sets the water and
+//! reads the servos, the firmware's end is the node's [`DepthAndLeak`] peripherals and
+//! [`FinPwm`] servos over the real drivers.
 
 use auv_core::units::{DegreesCelsius, Meters};
 use auv_drivers::depth::DepthConversion;
 use auv_drivers::leak::{ActiveLevel, LeakConfigError, LeakDetector};
 use auv_drivers::ms5837::{Ms5837, Osr};
-use auv_node::onboard::DepthAndLeak;
+use auv_node::onboard::{DepthAndLeak, FinPwm, WithFins};
 
+use super::fins::{FinSpec, SimFins};
 use super::ms5837::WaterError;
-use super::{SimClock, SimDelay, SimLeakPin, SimMs5837};
+use super::{SimClock, SimDelay, SimLeakPin, SimMs5837, SimPwm};
 
 /// What the board carries and how it is set up.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,10 +26,13 @@ pub struct BoardSpec {
     pub leak_samples: u8,
     /// The leak probe's wet level.
     pub leak_active: ActiveLevel,
+    /// Fin servos on PWM outputs (`None`: the fins take their commands from the actuator
+    /// frame, on the bus).
+    pub fins: Option<FinSpec>,
 }
 
-/// The node's peripherals on this board.
-pub type BoardPeripherals = DepthAndLeak<SimMs5837, SimDelay, SimLeakPin>;
+/// The node's peripherals on this board (the fin servos are all absent without PWM fins).
+pub type BoardPeripherals = WithFins<DepthAndLeak<SimMs5837, SimDelay, SimLeakPin>, SimPwm>;
 
 /// Both ends of the board's devices (clones share them).
 #[derive(Clone, Debug)]
@@ -36,6 +41,7 @@ pub struct SimBoard {
     clock: SimClock,
     sensor: SimMs5837,
     leak: SimLeakPin,
+    fins: Option<SimFins>,
 }
 
 impl SimBoard {
@@ -46,6 +52,7 @@ impl SimBoard {
             spec,
             sensor: SimMs5837::new(clock.clone()),
             leak: SimLeakPin::new(spec.leak_active),
+            fins: spec.fins.map(SimFins::new),
             clock,
         }
     }
@@ -70,6 +77,11 @@ impl SimBoard {
         self.leak.set_wet(wet);
     }
 
+    /// The plant's end of the PWM fin servos, when fitted.
+    pub const fn fins(&self) -> Option<&SimFins> {
+        self.fins.as_ref()
+    }
+
     /// The firmware's end: the node's peripherals through the drivers.
     ///
     /// # Errors
@@ -85,6 +97,12 @@ impl SimBoard {
             self.spec.leak_active,
             self.spec.leak_samples,
         )?;
-        Ok(DepthAndLeak::new(sensor, self.spec.conversion, Some(leak)))
+        Ok(WithFins {
+            sensors: DepthAndLeak::new(sensor, self.spec.conversion, Some(leak)),
+            fins: self
+                .fins
+                .as_ref()
+                .map_or_else(|| FinPwm::new(Default::default()), SimFins::servos),
+        })
     }
 }

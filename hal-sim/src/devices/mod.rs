@@ -10,11 +10,13 @@
 //! driver that does not wait a conversion out reads what the real part gives, 0.
 
 pub mod board;
+pub mod fins;
 pub mod leak;
 pub mod ms5837;
 pub mod pwm;
 
 pub use board::{BoardPeripherals, BoardSpec, SimBoard};
+pub use fins::{FinSpec, FinSpecError, SimFins};
 pub use leak::SimLeakPin;
 pub use ms5837::SimMs5837;
 pub use pwm::SimPwm;

@@ -100,7 +100,8 @@ pub fn open(preset: Preset, period: f64) -> Result<BusLink<NodeOnMemory>, LinkEr
 }
 
 /// [`open`] with the board's own peripherals: the node reads its depth and leak detector
-/// through the drivers from `board`'s simulated devices.
+/// through the drivers from `board`'s simulated devices, and drives its fin servos onto
+/// the board's PWM outputs when it has them.
 ///
 /// # Errors
 /// As [`open`]; [`LinkError::Setup`] for a leak debounce of 0.
@@ -116,9 +117,14 @@ pub fn open_onboard(
             .map_err(|e| LinkError::Setup(format!("leak detector: {e:?}")))?,
     );
     let timeout = Duration::from_millis(10);
+    let fins = if board.fins().is_some() {
+        ", fins through PWM"
+    } else {
+        ""
+    };
     BusLink::new(
         bus,
-        "an in-memory bus (node in this process, MS5837 depth on its I2C)".to_owned(),
+        format!("an in-memory bus (node in this process, MS5837 depth on its I2C{fins})"),
         Timing::Lockstep,
         period,
         timeout,

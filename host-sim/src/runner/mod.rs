@@ -3,8 +3,9 @@
 //! Per tick k (time k·T): the sensors sample the plant → sensor frame k (f64 → f32 once, in
 //! [`frame`]) → the operator's commands for k (scenario events first, then the manoeuvre's
 //! [`operator`]) → [`FlightComputer::exchange`] → actuator frame k (its echoed tick is
-//! checked) → the scenario's actuator faults due at k jam their actuators → the plant
-//! integrates `substeps` steps with those surfaces and that rpm. The
+//! checked; with PWM fins, `[onboard] fins = "pwm"`, the surface commands are read from
+//! the board's PWM outputs instead, [`board`]) → the scenario's actuator faults due at k jam
+//! their actuators → the plant integrates `substeps` steps with those surfaces and that rpm. The
 //! record of tick k holds the true state at k·T, before the step. Nothing here reads a clock
 //! (except the optional per-phase profile, which is never logged), so the same scenario gives
 //! the same records bit for bit whatever the link.
@@ -158,6 +159,7 @@ pub fn run_observed(
     let mut events = scenario.events.iter().peekable();
     let mut actuator_faults = scenario.actuator_faults.iter().peekable();
     let mut setpoint = None;
+    let mut pwm_held = [0.0; crate::vehicle::MAX_SURFACES];
     for tick in 0..scenario.ticks {
         if observer.stopped() {
             return Err(RunError::Interrupted { tick });
@@ -187,6 +189,10 @@ pub fn run_observed(
             }
             .into());
         }
+        let pwm_surfaces = computer
+            .board()
+            .and_then(|b| b.fins())
+            .map(|fins| board::pwm_surfaces(fins, &mut pwm_held));
         let status = computer.status();
         operator.observe(tick, status.as_ref(), &mut out.marks)?;
         elapsed(&mut clock, &mut times.flight_computer);
@@ -207,6 +213,7 @@ pub fn run_observed(
             rpm: s.rpm,
             sensor,
             command,
+            pwm_surfaces,
             virtual_command: [
                 command.achieved.roll,
                 command.achieved.pitch,
@@ -221,7 +228,7 @@ pub fn run_observed(
         elapsed(&mut clock, &mut times.record);
 
         let actuators = ActuatorCommand {
-            surfaces: command.surfaces.map(widen),
+            surfaces: pwm_surfaces.unwrap_or_else(|| command.surfaces.map(widen)),
             rpm: widen(command.rpm),
         };
         while let Some(fault) = actuator_faults.next_if(|f| f.tick <= tick) {

@@ -207,7 +207,7 @@ pub(super) fn scenario(
     actuator_faults.sort_by_key(|f| f.tick);
     let onboard = match &raw.onboard {
         Some(o) => Some(super::onboard::Onboard {
-            spec: super::onboard::spec(&c, o)?,
+            spec: super::onboard::spec(&c, o, &vehicle)?,
             leak_tick: match o.leak_time {
                 Some(t) => Some(tick_of(
                     &c,

@@ -1,14 +1,17 @@
 //! The `[onboard]` section: the autopilot's own depth sensor (an MS5837-30BA on its I²C) and
-//! leak probe, simulated devices the node reads through the drivers.
+//! leak probe, simulated devices the node reads through the drivers, and whether the fins
+//! take their commands from the actuator frame (`fins = "can"`, the default) or from the
+//! node's PWM outputs through the vehicle's `[[fin_pwm]]` calibration (`fins = "pwm"`).
 
 use auv_core::units::{DegreesCelsius, KilogramsPerCubicMeter, Pascals};
 use auv_drivers::depth::DepthConversion;
 use auv_drivers::leak::ActiveLevel;
 use auv_drivers::ms5837::Osr;
-use auv_linux::devices::BoardSpec;
+use auv_linux::devices::{BoardSpec, FinSpec};
 use serde::Deserialize;
 
 use crate::input::{Checker, FileError};
+use crate::vehicle::Vehicle;
 
 /// The section as written.
 #[derive(Debug, Clone, Deserialize)]
@@ -31,6 +34,20 @@ pub struct OnboardFile {
     pub leak_samples: u8,
     /// When water reaches the leak probe, s (none: the hull stays dry).
     pub leak_time: Option<f64>,
+    /// Where the fin servos take their commands: `"can"` (the actuator frame) or `"pwm"`
+    /// (the node's PWM outputs, through the vehicle's `[[fin_pwm]]`).
+    #[serde(default = "default_fins")]
+    pub fins: String,
+    /// The PWM timers' count per period (the duty resolution): 65 535 for a 16-bit timer.
+    #[serde(default = "default_pwm_max_duty")]
+    pub pwm_max_duty: u16,
+}
+
+fn default_fins() -> String {
+    "can".to_owned()
+}
+fn default_pwm_max_duty() -> u16 {
+    u16::MAX
 }
 
 fn default_osr() -> u32 {
@@ -64,8 +81,44 @@ fn narrow(v: f64) -> f32 {
     v as f32
 }
 
+/// The PWM fin servos of `vehicle` when `raw` asks for them.
+fn fins(
+    c: &Checker<'_>,
+    raw: &OnboardFile,
+    vehicle: &Vehicle,
+) -> Result<Option<FinSpec>, FileError> {
+    match raw.fins.as_str() {
+        "can" => return Ok(None),
+        "pwm" => {}
+        _ => return Err(c.invalid("onboard.fins", "\"can\" or \"pwm\"")),
+    }
+    for (surface, (present, calibration)) in vehicle
+        .surfaces_present
+        .iter()
+        .zip(&vehicle.fin_pwm)
+        .enumerate()
+    {
+        if *present && calibration.is_none() {
+            return Err(c.invalid(
+                "onboard.fins",
+                format!(
+                    "\"pwm\" needs a [[fin_pwm]] calibration of every surface in the vehicle \
+                     file; surface {surface} has none"
+                ),
+            ));
+        }
+    }
+    FinSpec::new(raw.pwm_max_duty, vehicle.fin_pwm)
+        .map(Some)
+        .map_err(|e| c.invalid("onboard.pwm_max_duty", e.to_string()))
+}
+
 /// Checks the section (the leak time is turned into a tick by the caller).
-pub(super) fn spec(c: &Checker<'_>, raw: &OnboardFile) -> Result<BoardSpec, FileError> {
+pub(super) fn spec(
+    c: &Checker<'_>,
+    raw: &OnboardFile,
+    vehicle: &Vehicle,
+) -> Result<BoardSpec, FileError> {
     let osr = Osr::ALL
         .into_iter()
         .find(|o| o.ratio() == raw.osr)
@@ -93,5 +146,6 @@ pub(super) fn spec(c: &Checker<'_>, raw: &OnboardFile) -> Result<BoardSpec, File
         water_temperature: DegreesCelsius::new(narrow(t)),
         leak_samples: raw.leak_samples,
         leak_active: ActiveLevel::High,
+        fins: fins(c, raw, vehicle)?,
     })
 }

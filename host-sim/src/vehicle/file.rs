@@ -43,6 +43,9 @@ pub struct VehicleFile {
     pub servo: ServoFile,
     /// Servo of surface 4 (sail/bow-plane pair).
     pub sail_servo: Option<ServoFile>,
+    /// Pulse-width calibration of the fin servos driven through PWM ([`super::pwm`]).
+    #[serde(default)]
+    pub fin_pwm: Vec<super::pwm::FinPwmFile>,
 }
 
 fn default_gravity() -> f64 {
@@ -419,6 +422,8 @@ impl VehicleFile {
             Some(s) => servo(&c, "sail_servo", s)?,
             None => tail,
         };
+        let servos = [tail, tail, tail, tail, sail];
+        let fin_pwm = super::pwm::calibrations(&c, &self.fin_pwm, &servos, &surfaces_present)?;
         let vehicle = Vehicle {
             name: self.name,
             source: None,
@@ -436,7 +441,8 @@ impl VehicleFile {
             hull,
             fins,
             propeller,
-            servos: [tail, tail, tail, tail, sail],
+            servos,
+            fin_pwm,
             surfaces_present,
         };
         if vehicle.rigid_body_mass_matrix().cholesky().is_none() {

@@ -12,6 +12,7 @@ pub mod fin;
 pub mod hull;
 pub mod myring;
 pub mod propeller;
+pub mod pwm;
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::path::PathBuf;
@@ -73,6 +74,9 @@ pub struct Vehicle {
     pub propeller: Propeller,
     /// Servo per commanded surface (index = surface number).
     pub servos: [ServoSpec; MAX_SURFACES],
+    /// Pulse-width calibration of each surface's servo when driven through PWM
+    /// (`[[fin_pwm]]`; `None`: not stated).
+    pub fin_pwm: [Option<auv_drivers::servo::ServoCalibration>; MAX_SURFACES],
     /// Which surfaces exist (a surface no fin uses is reported as absent).
     pub surfaces_present: [bool; MAX_SURFACES],
 }
