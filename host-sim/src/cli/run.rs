@@ -479,26 +479,7 @@ fn write_results(
     crate::log::write_summary_json(summary, &json)
         .with_context(|| format!("cannot write {}", files.path("summary.json").display()))?;
     if !args.no_plots {
-        let surfaces = std::array::from_fn(|k| {
-            scenario
-                .vehicle
-                .surfaces_present
-                .get(k)
-                .copied()
-                .unwrap_or(false)
-                .then(|| {
-                    scenario
-                        .vehicle
-                        .fins
-                        .iter()
-                        .find(|f| f.surface == k)
-                        .map_or_else(|| format!("surface {k}"), |f| short(&f.name))
-                })
-        });
-        let figure = crate::plot::Figure {
-            title: &scenario.name,
-            surfaces,
-        };
+        let figure = crate::plot::Figure::of(scenario, &out.marks, summary);
         crate::plot::write(&out.records, &figure, &files.dir, &files.temp_stem())?;
     }
     if let Some(report) = finished {
@@ -507,9 +488,4 @@ fn write_results(
             .with_context(|| format!("cannot write {}", files.path("link.json").display()))?;
     }
     Ok(())
-}
-
-/// A fin's name without its parenthesised note ("upper port (seed plane 3)" → "upper port").
-fn short(name: &str) -> String {
-    name.split(" (").next().unwrap_or(name).to_owned()
 }
