@@ -5,7 +5,8 @@
 
 use super::Campaign;
 use super::table::Table;
-use crate::plot::{PlotError, register_font};
+use crate::plot::font::drawable;
+use crate::plot::{PlotError, register_font, tick};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -47,9 +48,12 @@ fn histogram<DB: DrawingBackend>(
     }
     let top = f64::from(counts.iter().copied().max().unwrap_or(1).max(1)) * 1.1;
     let mut chart = ChartBuilder::on(area)
-        .caption(format!("{key} ({} runs)", xs.len()), ("sans-serif", 16))
+        .caption(
+            drawable(&format!("{key} ({} runs)", xs.len())),
+            ("sans-serif", 16),
+        )
         .margin(8)
-        .x_label_area_size(30)
+        .x_label_area_size(36)
         .y_label_area_size(48)
         .right_y_label_area_size(40)
         .build_cartesian_2d(x0..x1, 0.0..top)
@@ -57,7 +61,10 @@ fn histogram<DB: DrawingBackend>(
         .set_secondary_coord(x0..x1, 0.0..1.0);
     chart
         .configure_mesh()
+        .x_desc(drawable(key))
         .y_desc("runs")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 12))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
@@ -65,6 +72,7 @@ fn histogram<DB: DrawingBackend>(
     chart
         .configure_secondary_axes()
         .y_desc("CDF")
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 12))
         .draw()
         .map_err(err)?;
@@ -100,15 +108,18 @@ fn scatter<DB: DrawingBackend>(
     let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
     let ys: Vec<f64> = points.iter().map(|p| p.1).collect();
     let mut chart = ChartBuilder::on(area)
-        .caption(input, ("sans-serif", 15))
+        .caption(drawable(input), ("sans-serif", 15))
         .margin(8)
-        .x_label_area_size(30)
+        .x_label_area_size(36)
         .y_label_area_size(56)
         .build_cartesian_2d(range(&xs).0..range(&xs).1, range(&ys).0..range(&ys).1)
         .map_err(err)?;
     chart
         .configure_mesh()
-        .y_desc(figure)
+        .x_desc(drawable(input))
+        .y_desc(drawable(figure))
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 12))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()

@@ -18,7 +18,7 @@ const ROW: u32 = 20;
 const SAMPLE: i32 = 22;
 
 /// Tick labels without trailing zeros ("20", "0.25").
-fn tick(v: &f64) -> String {
+pub(crate) fn tick(v: &f64) -> String {
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {

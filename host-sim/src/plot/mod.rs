@@ -18,6 +18,7 @@ mod standard;
 #[cfg(test)]
 mod tests;
 
+pub(crate) use draw::tick;
 pub use figure::{Figure, Standard};
 pub(crate) use font::register_font;
 pub use spec::MAX_POINTS;
