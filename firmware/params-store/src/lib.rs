@@ -81,6 +81,9 @@ pub struct ParamStore<F: NorFlash> {
     generation: u32,
     /// The last load found no readable table: a save may erase the range to get going.
     nothing_to_lose: bool,
+    /// The last load read the flash to the end without a driver error (a table or none):
+    /// the newest table is known, and is what a save replaces.
+    known: bool,
 }
 
 impl<F: NorFlash> ParamStore<F> {
@@ -96,6 +99,7 @@ impl<F: NorFlash> ParamStore<F> {
             buffer: [0; BUFFER_LEN],
             generation: 0,
             nothing_to_lose: false,
+            known: false,
         })
     }
 
@@ -121,6 +125,7 @@ impl<F: NorFlash> ParamStore<F> {
             Ok(table) => table.generation == 0,
             Err(error) => *error != StoreError::Flash,
         };
+        self.known = table.is_ok();
         self.generation = table.as_ref().map_or(0, |table| table.generation);
         table
     }
@@ -131,7 +136,12 @@ impl<F: NorFlash> ParamStore<F> {
     /// # Errors
     /// [`StoreError`]. When the flash is corrupted, or the last [`Self::load`] found no
     /// readable table and the flash refuses the write, the range is erased and the save
-    /// tried once more: there was no table to lose. Load before the first save.
+    /// tried once more: there was no table to lose. When the last load read a table and the
+    /// flash refuses a write twice, the refusing double word is one an earlier power cut
+    /// tore (it reads erased but cannot be programmed before its page is erased, and
+    /// sequential-storage would try it on every save): the range is erased and the table
+    /// written anew (a cut inside that erase-and-write loses the table; see the README).
+    /// Load before the first save.
     pub async fn save(&mut self, entries: &[(u16, f32)]) -> Result<u32, StoreError> {
         let generation = self.generation.wrapping_add(1).max(1);
         let mut bytes = [0_u8; record::MAX_RECORD];
@@ -148,6 +158,16 @@ impl<F: NorFlash> ParamStore<F> {
             // should be): erased only when the last load found nothing readable.
             Err(sequential_storage::Error::Storage { .. }) if self.nothing_to_lose => {
                 self.restart(value).await?;
+            }
+            Err(sequential_storage::Error::Storage { .. }) if self.known => {
+                // Once more (a transient driver error passes), then over a fresh range.
+                let again = self
+                    .map
+                    .store_item(&mut self.buffer, &TABLE_KEY, &value)
+                    .await;
+                if again.is_err() {
+                    self.restart(value).await?;
+                }
             }
             Err(error) => return Err(store_error(&error)),
         }

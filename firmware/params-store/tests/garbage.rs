@@ -208,3 +208,42 @@ fn a_read_error_at_boot_never_lets_a_save_erase_the_stored_table() {
         (1, entries().as_slice())
     );
 }
+
+#[test]
+fn a_write_that_fails_once_after_a_table_loaded_is_retried_without_erasing() {
+    let mut store = ParamStore::open(CutFlash::new(4), RANGE.clone()).unwrap();
+    store.load_blocking().unwrap();
+    assert_eq!(store.save_blocking(&entries()), Ok(1));
+    let mut flash = store.into_flash().reboot();
+    let erases: u32 = flash.erases.iter().sum();
+    flash.failing_writes = 1;
+    let mut store = ParamStore::open(flash, RANGE.clone()).unwrap();
+    assert_eq!(store.load_blocking().unwrap().generation, 1);
+    assert_eq!(store.save_blocking(&[(201, 0.1)]), Ok(2));
+    let flash = store.into_flash();
+    // Retried in place: the stored table was never put at risk by an erase.
+    assert_eq!(flash.erases.iter().sum::<u32>(), erases);
+    let mut store = ParamStore::open(flash.reboot(), RANGE.clone()).unwrap();
+    assert_eq!(
+        store.load_blocking().unwrap().entries.as_slice(),
+        &[(201, 0.1)]
+    );
+}
+
+#[test]
+fn a_write_that_fails_over_a_foreign_record_erases_and_saves() {
+    let mut flash = CutFlash::from_image(foreign_item(&[9, 1, 0, 0, 0, 0]));
+    flash.failing_writes = 1;
+    let mut store = ParamStore::open(flash, RANGE.clone()).unwrap();
+    assert_eq!(
+        store.load_blocking(),
+        Err(StoreError::Record(RecordError::Format(9)))
+    );
+    // Nothing readable to lose: the range is erased and the table written.
+    assert_eq!(store.save_blocking(&entries()), Ok(1));
+    let mut store = ParamStore::open(store.into_flash().reboot(), RANGE.clone()).unwrap();
+    assert_eq!(
+        store.load_blocking().unwrap().entries.as_slice(),
+        entries().as_slice()
+    );
+}

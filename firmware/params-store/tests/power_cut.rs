@@ -4,7 +4,7 @@
 mod support;
 
 use auv_params_store::{ParamStore, Table};
-use support::{CutFlash, PAGE};
+use support::{CutFlash, PAGE, Tear};
 
 /// Pages of the test range (what the autopilot reserves: 4 × 2 KiB).
 const PAGES: usize = 4;
@@ -43,9 +43,19 @@ fn save_ops(flash: &CutFlash, generation: u32) -> u64 {
     store.into_flash().ops
 }
 
-#[test]
-fn every_cut_point_of_a_save_boots_to_the_old_or_the_new_table_whole() {
-    let (mut kept_old, mut got_new, mut cuts) = (0, 0, 0);
+/// Cut points, and how many of them booted the old table and the new one.
+#[derive(Debug, Default)]
+struct Cuts {
+    cuts: u32,
+    kept_old: u32,
+    got_new: u32,
+}
+
+/// Cuts the power at every operation of a save, the write's double word torn as `tear`
+/// says, from 46 starting states; each must boot to the old table or the new one, whole,
+/// and the store must take a complete save after it.
+fn cut_everywhere(tear: Tear) -> Cuts {
+    let mut seen = Cuts::default();
     // From an empty store through more than one lap of the 4 pages (page changes and the
     // erases they need fall inside some of these saves).
     for before in 0..=45_u32 {
@@ -55,17 +65,18 @@ fn every_cut_point_of_a_save_boots_to_the_old_or_the_new_table_whole() {
         let new = before + 1;
         let total = save_ops(&flash, new);
         for budget in 0..total {
-            cuts += 1;
+            seen.cuts += 1;
+            let at = format!("{tear:?} cut at {budget} of {total} (old {before})");
             let mut cut = flash.reboot();
             cut.budget = Some(budget);
+            cut.tear = tear;
             let mut store = open(cut);
             store.load_blocking().unwrap();
-            assert!(
-                store.save_blocking(&table(new)).is_err(),
-                "cut at {budget} of {total}"
-            );
+            assert!(store.save_blocking(&table(new)).is_err(), "{at}");
             let after_cut = store.into_flash().reboot();
-            let booted = load(&after_cut);
+            let booted = open(after_cut.reboot())
+                .load_blocking()
+                .unwrap_or_else(|e| panic!("{at}: {e}"));
             let expected_entries = |generation| {
                 if generation == 0 {
                     Vec::new()
@@ -77,35 +88,112 @@ fn every_cut_point_of_a_save_boots_to_the_old_or_the_new_table_whole() {
                 g if g == before => {
                     assert_eq!(
                         booted.entries.as_slice(),
-                        expected_entries(before).as_slice()
+                        expected_entries(before).as_slice(),
+                        "{at}"
                     );
-                    kept_old += 1;
+                    seen.kept_old += 1;
                 }
                 g if g == new => {
-                    assert_eq!(booted.entries.as_slice(), table(new).as_slice());
-                    got_new += 1;
+                    assert_eq!(booted.entries.as_slice(), table(new).as_slice(), "{at}");
+                    seen.got_new += 1;
                 }
-                g => panic!("generation {g} after a cut at {budget} of {total} (old {before})"),
+                g => panic!("generation {g} after a {at}"),
             }
-            // And the store goes on: the next save after the cut is complete.
-            let mut store = open(after_cut);
-            let loaded = store.load_blocking().unwrap();
-            let next = loaded.generation + 1;
-            assert_eq!(
-                store.save_blocking(&table(next)),
-                Ok(next),
-                "after a cut at {budget}"
-            );
-            let flash = store.into_flash();
-            assert_eq!(load(&flash).entries.as_slice(), table(next).as_slice());
+            // And the store goes on: the next save after the cut is complete, twice (the
+            // second on a fresh boot, which no longer knows what the first one learnt).
+            let mut flash = after_cut;
+            for _ in 0..2 {
+                let mut store = open(flash.reboot());
+                let loaded = store.load_blocking().unwrap();
+                let next = loaded.generation + 1;
+                assert_eq!(store.save_blocking(&table(next)), Ok(next), "after a {at}");
+                flash = store.into_flash();
+                assert_eq!(load(&flash).entries.as_slice(), table(next).as_slice());
+            }
         }
     }
-    // Measured: every cut before the save returned kept the old table (the item is valid
-    // only once its last double word is written); a store that showed the new table early
-    // would still pass, one that showed anything else would not.
-    assert_eq!(kept_old + got_new, cuts);
-    assert!(cuts > 1000, "{cuts}");
-    println!("{cuts} cut points: {kept_old} booted the old table, {got_new} the new one");
+    seen
+}
+
+#[test]
+fn every_cut_point_of_a_save_boots_to_the_old_or_the_new_table_whole() {
+    for tear in Tear::ALL {
+        let seen = cut_everywhere(tear);
+        println!(
+            "{tear:?}: {} cut points, {} booted the old table, {} the new one",
+            seen.cuts, seen.kept_old, seen.got_new
+        );
+        // Measured: every cut before the save returned kept the old table (the item is
+        // valid only once its last double word is written); a store that showed the new
+        // table early would still pass, one that showed anything else would not.
+        assert_eq!(seen.kept_old + seen.got_new, seen.cuts);
+        assert!(seen.cuts > 1000, "{seen:?}");
+    }
+}
+
+/// The flash after `before` saves and a save cut at `budget` tearing its double word as
+/// `tear` says, rebooted.
+fn torn(before: u32, budget: u64, tear: Tear) -> CutFlash {
+    let mut cut = after_saves(before);
+    cut.budget = Some(budget);
+    cut.tear = tear;
+    let mut store = open(cut);
+    store.load_blocking().unwrap();
+    assert!(store.save_blocking(&table(before + 1)).is_err());
+    store.into_flash().reboot()
+}
+
+#[test]
+fn a_cut_in_the_save_that_recovers_from_a_torn_word_is_counted() {
+    // A torn double word that refuses programming makes the next save erase the range and
+    // write the table anew: a second cut inside that save can lose the table. Counted here
+    // (the README's figure), over the first lap of the pages.
+    let (mut torn_cuts, mut recoveries, mut cuts, mut lost) = (0, 0, 0, 0);
+    for before in 0..=10_u32 {
+        let total = save_ops(&after_saves(before), before + 1);
+        for budget in 0..total {
+            for tear in [Tear::LooksErased, Tear::FirstHalf] {
+                torn_cuts += 1;
+                let flash = torn(before, budget, tear);
+                let old = load(&flash).generation;
+                let next = old + 1;
+                let ops = save_ops(&flash, next);
+                // A save that erases is the recovery (an ordinary save erases a page at
+                // most, and only when it changes pages).
+                let mut probe = open(flash.reboot());
+                probe.load_blocking().unwrap();
+                probe.save_blocking(&table(next)).unwrap();
+                let erases: u32 = probe.into_flash().erases.iter().sum::<u32>()
+                    - flash.erases.iter().sum::<u32>();
+                if erases < 4 {
+                    continue;
+                }
+                recoveries += 1;
+                for second in 0..ops {
+                    cuts += 1;
+                    let mut cut = flash.reboot();
+                    cut.budget = Some(second);
+                    let mut store = open(cut);
+                    store.load_blocking().unwrap();
+                    let _ = store.save_blocking(&table(next));
+                    let booted = open(store.into_flash().reboot()).load_blocking().unwrap();
+                    match booted.generation {
+                        g if g == old || g == next => {}
+                        0 => lost += 1,
+                        g => panic!("generation {g} (old {old})"),
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "{torn_cuts} torn cuts, {recoveries} of them made the next save a recovery; \
+         {cuts} cut points in those, {lost} lost the table (booted on nothing stored)"
+    );
+    assert!(
+        recoveries > 0 && lost > 0 && lost < cuts,
+        "{recoveries} {cuts} {lost}"
+    );
 }
 
 #[test]
