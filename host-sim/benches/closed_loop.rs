@@ -1,12 +1,14 @@
 //! A 600 s closed-loop REMUS 100 run at a 100 Hz control rate with logging on: the plant
 //! (RK4, one step per tick), the sensors, the control core in-process, one record per tick
-//! and the CSV log formatted into memory. Reports simulated time / wall time and, from one
-//! profiled run first, where the time goes.
+//! and the log (CSV, or MCAP with CDR or JSON messages) formatted into memory. Reports
+//! simulated time / wall time and, from one profiled run first, where the time goes: each
+//! phase of the loop, and each log format's encoding timed on its own.
 //!
 //! `cargo bench -p host-sim --bench closed_loop`
 
 use criterion::{Criterion, Throughput};
 use host_sim::link::{self, Kind};
+use host_sim::log::mcap::{Encoding, McapStream, write_mcap};
 use host_sim::runner::{self, RunOptions};
 use host_sim::scenario::Scenario;
 use std::hint::black_box;
@@ -51,6 +53,14 @@ fn profile(s: &Scenario) {
     let t1 = Instant::now();
     host_sim::log::write_csv(&out.records, &mut csv).unwrap_or_else(|e| panic!("{e}"));
     let csv_time = t1.elapsed();
+    let mcap = |encoding| {
+        let mut file = std::io::Cursor::new(Vec::with_capacity(64 << 20));
+        let t = Instant::now();
+        write_mcap(&out.records, &mut file, encoding).unwrap_or_else(|e| panic!("{e}"));
+        (t.elapsed(), file.into_inner().len())
+    };
+    let (cdr_time, cdr_size) = mcap(Encoding::Cdr);
+    let (json_time, json_size) = mcap(Encoding::Json);
     let p = out.profile.unwrap_or_default();
     let simulated = s.duration();
     let per_tick = |d: Duration| d.as_secs_f64() * 1e9 / f64::from(TICKS);
@@ -66,6 +76,8 @@ fn profile(s: &Scenario) {
         ("firmware", p.flight_computer),
         ("record", p.record),
         ("csv", csv_time),
+        ("mcap cdr", cdr_time),
+        ("mcap json", json_time),
     ] {
         println!(
             "  {name:<10} {:>8.1} ms  {:>6.0} ns/tick  {:>5.1} %",
@@ -74,7 +86,23 @@ fn profile(s: &Scenario) {
             100.0 * d.as_secs_f64() / total.as_secs_f64()
         );
     }
-    println!("  csv size   {:.1} MB", csv.len() as f64 / 1e6);
+    println!("  (the log rows are each format's encoding alone, after the run, one thread)");
+    for (name, size) in [
+        ("csv", csv.len()),
+        ("mcap cdr", cdr_size),
+        ("mcap json", json_size),
+    ] {
+        println!("  {name:<10} {:>8.1} MB", size as f64 / 1e6);
+    }
+}
+
+/// Hands every record to the MCAP stream.
+struct Streaming<'a>(&'a mut McapStream);
+
+impl runner::Observer for Streaming<'_> {
+    fn record(&mut self, record: &runner::Record) {
+        self.0.record(record);
+    }
 }
 
 fn main() {
@@ -103,6 +131,41 @@ fn main() {
             black_box(out.records.len())
         });
     });
+    // The loop with no log at all: the ceiling any log can reach.
+    g.bench_function("remus_600s_100hz_unlogged", |b| {
+        b.iter(|| {
+            let mut computer =
+                link::open(&Kind::InProcess, s.preset, s.period).unwrap_or_else(|e| panic!("{e}"));
+            let out = runner::run(&s, computer.as_mut(), RunOptions::default(), &mut |_| {})
+                .unwrap_or_else(|e| panic!("{e}"));
+            black_box(out.records.len())
+        });
+    });
+    // `host-sim run --log mcap` (and `mcap-json`): the MCAP file written on a second thread
+    // as the run goes, into memory.
+    for (name, encoding) in [
+        ("remus_600s_100hz_mcap_streaming", Encoding::Cdr),
+        ("remus_600s_100hz_mcap_json_streaming", Encoding::Json),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut computer = link::open(&Kind::InProcess, s.preset, s.period)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                let mut stream =
+                    McapStream::new(std::io::Cursor::new(Vec::with_capacity(64 << 20)), encoding);
+                let mut observer = Streaming(&mut stream);
+                let out = runner::run_observed(
+                    &s,
+                    computer.as_mut(),
+                    RunOptions::default(),
+                    &mut observer,
+                )
+                .unwrap_or_else(|e| panic!("{e}"));
+                stream.finish().unwrap_or_else(|e| panic!("{e}"));
+                black_box(out.records.len())
+            });
+        });
+    }
     g.finish();
     c.final_summary();
 }

@@ -100,7 +100,7 @@ fn sigint_keeps_a_flushed_partial_log_and_no_earlier_results() {
         .arg("--out")
         .arg(&out)
         .arg("--quiet")
-        .args(["--bus", "memory", "--capture"])
+        .args(["--bus", "memory", "--capture", "--log", "csv,mcap"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -141,6 +141,7 @@ fn sigint_keeps_a_flushed_partial_log_and_no_earlier_results() {
         [
             "day.partial.candump.log",
             "day.partial.csv",
+            "day.partial.mcap",
             "day.partial.summary.json"
         ],
         "{stderr}"
@@ -179,6 +180,21 @@ fn sigint_keeps_a_flushed_partial_log_and_no_earlier_results() {
         })
         .next_back();
     assert_eq!(last_actuator.map(u64::from), Some(ticks - 1));
+    // The MCAP file is finished (summary and footer written): a reader finds every tick.
+    let mcap = std::fs::read(out.join("day.partial.mcap")).unwrap();
+    let summary = mcap::Summary::read(&mcap)
+        .unwrap()
+        .expect("a summary section");
+    let stats = summary.stats.expect("statistics");
+    let plant = summary
+        .channels
+        .values()
+        .find(|c| c.topic == "/plant/state")
+        .unwrap();
+    assert_eq!(
+        stats.channel_message_counts.get(&plant.id).copied(),
+        Some(ticks)
+    );
 
     // A complete run afterwards replaces the partial set.
     std::fs::write(

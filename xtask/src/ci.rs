@@ -60,6 +60,11 @@ const STAGES: &[Stage] = &[
         run: |repo| cargo(repo, &["test", "--workspace"]),
     },
     Stage {
+        name: "mcap",
+        what: "the MCAP log read by the Python mcap reader and checked against the CSV (required)",
+        run: mcap,
+    },
+    Stage {
         name: "slurm",
         what: "a single-node Slurm (slurm-wlm, munge): campaign job array + merge = one-process table",
         run: slurm,
@@ -182,6 +187,17 @@ pub fn run(repo: &Repo) -> Result<ExitCode> {
 fn cargo(repo: &Repo, args: &[&str]) -> Result<()> {
     let sh = repo.shell()?;
     cmd!(sh, "cargo {args...}").run()?;
+    Ok(())
+}
+
+/// The MCAP tests with the Python reader required: `cargo test` skips them where python3
+/// lacks `mcap`; here a missing reader fails.
+fn mcap(repo: &Repo) -> Result<()> {
+    let sh = repo.shell()?;
+    let _required = sh.push_env("AUV_HIL_REQUIRED", "1");
+    let python = setup::find_python()?;
+    let _python = sh.push_env("AUV_PYTHON", python);
+    cmd!(sh, "cargo test -p host-sim --test mcap_log -- --nocapture").run()?;
     Ok(())
 }
 

@@ -11,6 +11,7 @@
 //! | linux-image-amd64 busybox-static | the VM's kernel (vcan module) and initramfs | apt, no recommends |
 //! | qemu-system-arm qemu-system-x86 | the MCU emulator and the VM | apt, bookworm-backports |
 //! | virtme-ng python-can | `vng`; an independent Python bus peer | pip |
+//! | mcap mcap-ros2-support | an independent reader of `host-sim run --log mcap` files | pip |
 //! | defmt-print 1.2.0 | decodes the MCU's defmt log | cargo install into target/tools |
 //! | cargo-mutants 27.1.0 | mutation testing of the flight code (`cargo xtask mutants`) | cargo install into target/tools |
 //! | slurm-wlm munge | a single-node Slurm for the campaign job array (the `slurm` stage only: [`ensure_slurm`]) | apt, no recommends |
@@ -45,7 +46,12 @@ Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 ";
 /// PyPI packages, pinned to the versions the HIL suite is run with.
-const PIP_PACKAGES: &[&str] = &["virtme-ng==1.42", "python-can==4.6.1"];
+const PIP_PACKAGES: &[&str] = &[
+    "virtme-ng==1.42",
+    "python-can==4.6.1",
+    "mcap==1.6.0",
+    "mcap-ros2-support==0.6.0",
+];
 /// The defmt decoder, built once into `target/tools`.
 const DEFMT_PRINT_VERSION: &str = "1.2.0";
 
@@ -87,6 +93,14 @@ pub fn run(repo: &Repo) -> Result<Tools> {
     ensure_cargo_mutants(repo)?;
     verify_installed()?;
     Ok(Tools { vng, python })
+}
+
+/// The Python `setup` installed the pip packages for (python-can, mcap).
+///
+/// # Errors
+/// It is not installed: run `cargo xtask setup`.
+pub fn find_python() -> Result<PathBuf> {
+    python_with_can()?.context("python-can or mcap is not installed: run `cargo xtask setup`")
 }
 
 /// Only finds the tools (no installation): for commands other than `setup`/`ci`.
@@ -239,7 +253,10 @@ fn ensure_backports_source() -> Result<()> {
 /// The interpreter (`sys.executable`) of `python3` on PATH if it imports `can` and `virtme`.
 fn python_with_can() -> Result<Option<PathBuf>> {
     let output = Command::new("python3")
-        .args(["-c", "import sys, can, virtme_ng; print(sys.executable)"])
+        .args([
+            "-c",
+            "import sys, can, virtme_ng, mcap, mcap_ros2; print(sys.executable)",
+        ])
         .output()
         .context("run python3 (is Python 3 installed?)")?;
     let executable = String::from_utf8_lossy(&output.stdout).trim().to_owned();
@@ -249,12 +266,12 @@ fn python_with_can() -> Result<Option<PathBuf>> {
 fn ensure_pip_packages() -> Result<PathBuf> {
     if let Some(python) = python_with_can()? {
         println!(
-            "setup: virtme-ng, python-can present ({})",
+            "setup: virtme-ng, python-can, mcap present ({})",
             python.display()
         );
         return Ok(python);
     }
-    println!("setup: virtme-ng, python-can missing: will install with pip");
+    println!("setup: virtme-ng, python-can or mcap missing: will install with pip");
     let mut options = Vec::new();
     if externally_managed()? {
         // Debian's own python3 refuses pip without this (PEP 668).
@@ -265,7 +282,8 @@ fn ensure_pip_packages() -> Result<PathBuf> {
     }
     let sh = Shell::new()?;
     cmd!(sh, "python3 -m pip install {options...} {PIP_PACKAGES...}").run()?;
-    python_with_can()?.context("python3 still cannot import can/virtme_ng after pip install")
+    python_with_can()?
+        .context("python3 still cannot import can/virtme_ng/mcap/mcap_ros2 after pip install")
 }
 
 /// True when python3 is a distribution interpreter marked EXTERNALLY-MANAGED (PEP 668).

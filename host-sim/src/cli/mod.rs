@@ -292,10 +292,27 @@ pub struct RunArgs {
     /// The run of `--campaign` to replay.
     #[arg(long, requires = "campaign")]
     pub index: Option<u64>,
+    /// The logs written as the run goes (comma-separated or repeated): `csv` (every tick,
+    /// `<name>.csv`), `mcap` (`<name>.mcap`: ROS 2 CDR messages for Foxglove and
+    /// PlotJuggler, the bus frames of a bus run included), `mcap-json` (the same with JSON
+    /// messages); docs/logs.md.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "csv")]
+    pub log: Vec<RunLog>,
     /// Also write every bus frame, as it crossed the bus, to `<name>.candump.log`
     /// (candump's log format, simulated time; docs/logs.md): needs `--bus`.
     #[arg(long, requires = "bus")]
     pub capture: bool,
+}
+
+/// A log `host-sim run` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RunLog {
+    /// The CSV, one line per tick.
+    Csv,
+    /// MCAP, ROS 2 CDR messages with `ros2msg` schemas.
+    Mcap,
+    /// MCAP, JSON messages with JSON Schema.
+    McapJson,
 }
 
 /// `host-sim list`.

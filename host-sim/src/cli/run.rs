@@ -24,8 +24,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub struct Outputs {
     /// Output directory.
     pub dir: PathBuf,
-    /// CSV log.
-    pub log: PathBuf,
+    /// CSV log (`--log csv`).
+    pub log: Option<PathBuf>,
+    /// MCAP log (`--log mcap` or `mcap-json`).
+    pub mcap: Option<PathBuf>,
     /// Summary JSON.
     pub summary: PathBuf,
     /// Plot files (SVG, PNG), if drawn.
@@ -195,8 +197,9 @@ struct FileSet {
 }
 
 /// The complete set's suffixes.
-const COMPLETE: [&str; 6] = [
+const COMPLETE: [&str; 7] = [
     "csv",
+    "mcap",
     "candump.log",
     "summary.json",
     "svg",
@@ -204,9 +207,14 @@ const COMPLETE: [&str; 6] = [
     "link.json",
 ];
 /// The logs written while the run goes on: a stopped run keeps them as `partial.<suffix>`.
-const LOGS: [&str; 2] = ["csv", "candump.log"];
+const LOGS: [&str; 3] = ["csv", "mcap", "candump.log"];
 /// A stopped run's set.
-const PARTIAL: [&str; 3] = ["partial.csv", "partial.candump.log", "partial.summary.json"];
+const PARTIAL: [&str; 4] = [
+    "partial.csv",
+    "partial.mcap",
+    "partial.candump.log",
+    "partial.summary.json",
+];
 
 impl FileSet {
     /// The final file `<name>.<suffix>`.
@@ -372,8 +380,18 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
         options.log = Some(dir.join(format!("{name}.defmt")));
     }
     let mut computer = open(&scenario, &kind)?;
+    let has = |l: super::RunLog| args.log.contains(&l);
+    if has(super::RunLog::Mcap) && has(super::RunLog::McapJson) {
+        anyhow::bail!("--log: mcap and mcap-json write the same file: choose one");
+    }
+    let encoding = if has(super::RunLog::Mcap) {
+        Some(crate::log::mcap::Encoding::Cdr)
+    } else {
+        has(super::RunLog::McapJson).then_some(crate::log::mcap::Encoding::Json)
+    };
     let logs = crate::log::LogFiles {
-        csv: Some(files.temp("csv")),
+        csv: has(super::RunLog::Csv).then(|| files.temp("csv")),
+        mcap: encoding.map(|e| (files.temp("mcap"), e)),
         capture: args
             .capture
             .then(|| (files.temp("candump.log"), interface(&kind))),
@@ -404,7 +422,8 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
         }
     };
     let wall = started.elapsed().as_secs_f64();
-    let log = files.path("csv");
+    let log = logs.csv.is_some().then(|| files.path("csv"));
+    let mcap = logs.mcap.is_some().then(|| files.path("mcap"));
     let json = files.path("summary.json");
     let capture = args.capture.then(|| files.path("candump.log"));
     let written = write_results(args, &scenario, &files, &out, &summary, finished.as_ref());
@@ -433,11 +452,10 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
             wall,
             scenario.duration() / wall.max(1e-9)
         ));
-        text.push_str(&format!(
-            "  log {}\n  summary {}\n",
-            log.display(),
-            json.display()
-        ));
+        for p in log.iter().chain(&mcap) {
+            text.push_str(&format!("  log {}\n", p.display()));
+        }
+        text.push_str(&format!("  summary {}\n", json.display()));
         if let Some(p) = &capture {
             text.push_str(&format!("  capture {}\n", p.display()));
         }
@@ -451,6 +469,7 @@ pub(super) fn run(args: &RunArgs) -> anyhow::Result<Outputs> {
     Ok(Outputs {
         dir,
         log,
+        mcap,
         summary: json,
         plots,
         capture,

@@ -176,20 +176,9 @@ mod tests {
         }
     }
 
-    struct Full;
-
-    impl Write for Full {
-        fn write(&mut self, _: &[u8]) -> io::Result<usize> {
-            Err(io::Error::from(io::ErrorKind::StorageFull))
-        }
-        fn flush(&mut self) -> io::Result<()> {
-            Ok(())
-        }
-    }
-
     #[test]
     fn a_full_disk_is_reported_by_finish() {
-        let mut capture = Capture::new(Full, "memory");
+        let mut capture = Capture::new(crate::log::worker::FullDisk, "memory");
         capture.write(0.0, &[tapped(0x020, &[0; 64])]);
         let error = capture.finish().unwrap_err();
         assert_eq!(error.kind(), io::ErrorKind::StorageFull);

@@ -1,5 +1,6 @@
-//! The logs a run writes while it goes on: the CSV, the candump capture of a bus run's
-//! frames, each into its own file, fed one record (and the frames of its tick) at a time.
+//! The logs a run writes while it goes on: the CSV, the MCAP file, the candump capture of a
+//! bus run's frames, each into its own file, fed one record (and the frames of its tick) at
+//! a time.
 
 use std::path::{Path, PathBuf};
 
@@ -7,6 +8,7 @@ use anyhow::Context;
 
 use super::CsvStream;
 use super::candump::Capture;
+use super::mcap::{Encoding, McapStream};
 use crate::link::FlightComputer;
 use crate::link::tap::{Tap, Tapped};
 use crate::runner::Record;
@@ -18,6 +20,8 @@ pub struct LogFiles {
     pub csv: Option<PathBuf>,
     /// The candump capture and the interface name its lines carry.
     pub capture: Option<(PathBuf, String)>,
+    /// The MCAP log and its message encoding (with the bus frames when there is a bus).
+    pub mcap: Option<(PathBuf, Encoding)>,
 }
 
 impl LogFiles {
@@ -36,6 +40,7 @@ type CaptureFile = Capture<std::io::BufWriter<std::fs::File>>;
 pub struct Logs {
     files: LogFiles,
     csv: Option<CsvStream>,
+    mcap: Option<McapStream>,
     capture: Option<CaptureFile>,
     /// The bus link's frames, when something logs them.
     tap: Option<Tap>,
@@ -60,15 +65,21 @@ impl Logs {
             .as_deref()
             .map(|p| CsvStream::create(p).with_context(|| cannot_write(p)))
             .transpose()?;
-        let tap = if files.capture.is_some() {
+        let mcap = files
+            .mcap
+            .as_ref()
+            .map(|(p, encoding)| McapStream::create(p, *encoding).with_context(|| cannot_write(p)))
+            .transpose()?;
+        let tap = if files.capture.is_some() || files.mcap.is_some() {
             let tap = Tap::new();
-            if !computer.tap(tap.clone()) {
+            let tapped = computer.tap(tap.clone());
+            if !tapped && files.capture.is_some() {
                 anyhow::bail!(
                     "a capture needs a bus (--bus memory, a SocketCAN interface or qemu): {} has none",
                     computer.describe()
                 );
             }
-            Some(tap)
+            tapped.then_some(tap)
         } else {
             None
         };
@@ -80,6 +91,7 @@ impl Logs {
         Ok(Self {
             files: files.clone(),
             csv,
+            mcap,
             capture,
             tap,
             frames: Vec::with_capacity(16),
@@ -90,11 +102,15 @@ impl Logs {
     /// Logs `record`, and the frames that crossed the bus in its tick's exchange.
     pub fn record(&mut self, record: &Record) {
         use crate::runner::Observer;
+        // The tick's frames first: they crossed the bus before its record was made.
+        self.time = (record.time, record.time - self.time.0);
+        self.frames_at(record.time);
         if let Some(csv) = &mut self.csv {
             csv.record(record);
         }
-        self.time = (record.time, record.time - self.time.0);
-        self.frames_at(record.time);
+        if let Some(mcap) = &mut self.mcap {
+            mcap.record(record);
+        }
     }
 
     /// The frames the tap holds, stamped `time`.
@@ -104,6 +120,9 @@ impl Logs {
             tap.take(&mut self.frames);
             if let Some(capture) = &mut self.capture {
                 capture.write(time, &self.frames);
+            }
+            if let Some(mcap) = &mut self.mcap {
+                mcap.frames(time, &self.frames);
             }
         }
     }
@@ -128,6 +147,10 @@ impl Logs {
                 .with_context(|| cannot_write(p)),
             _ => Ok(()),
         };
-        csv.and(capture)
+        let mcap = match (self.mcap, &self.files.mcap) {
+            (Some(stream), Some((p, _))) => stream.finish().with_context(|| cannot_write(p)),
+            _ => Ok(()),
+        };
+        csv.and(capture).and(mcap)
     }
 }

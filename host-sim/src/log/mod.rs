@@ -7,7 +7,12 @@
 //! setpoint; empty = absent):
 
 pub mod candump;
+mod cdr;
+pub mod channels;
+mod json;
 mod logs;
+pub mod mcap;
+mod worker;
 
 pub use logs::{LogFiles, Logs};
 
@@ -115,7 +120,7 @@ impl Line {
     }
 }
 
-fn mode_name(m: protocol::Mode) -> &'static str {
+pub(crate) fn mode_name(m: protocol::Mode) -> &'static str {
     match m {
         protocol::Mode::Idle => "idle",
         protocol::Mode::Manual => "manual",
@@ -197,23 +202,15 @@ pub fn write_csv(records: &[Record], out: &mut impl Write) -> io::Result<()> {
     out.write_all(&line.buf)
 }
 
-/// Records per chunk handed to the writer thread.
-const CHUNK: usize = 2048;
-
 /// The CSV written on a background thread while the run goes on: an
 /// [`crate::runner::Observer`] for [`crate::runner::run_observed`]. The text is the same as
 /// [`write_csv`]'s; only the wall time differs (formatting overlaps the simulation).
-pub struct CsvStream {
-    chunk: Vec<Record>,
-    sender: Option<std::sync::mpsc::SyncSender<Vec<Record>>>,
-    worker: Option<std::thread::JoinHandle<io::Result<()>>>,
-}
+pub struct CsvStream(worker::Worker<Record>);
 
 impl CsvStream {
     /// Starts the writer thread on `out` (the header is written first).
     pub fn new(mut out: impl Write + Send + 'static) -> Self {
-        let (sender, receiver) = std::sync::mpsc::sync_channel::<Vec<Record>>(8);
-        let worker = std::thread::spawn(move || -> io::Result<()> {
+        Self(worker::Worker::spawn("CSV", move |receiver| {
             let mut line = Line::new();
             line.header();
             for chunk in receiver {
@@ -225,12 +222,7 @@ impl CsvStream {
             }
             out.write_all(&line.buf)?;
             out.flush()
-        });
-        Self {
-            chunk: Vec::with_capacity(CHUNK),
-            sender: Some(sender),
-            worker: Some(worker),
-        }
+        }))
     }
 
     /// Starts a stream into a new file at `path`.
@@ -241,34 +233,15 @@ impl CsvStream {
         )))
     }
 
-    fn send(&mut self) {
-        if let Some(s) = &self.sender {
-            let full = std::mem::replace(&mut self.chunk, Vec::with_capacity(CHUNK));
-            // A failed send means the writer stopped on an I/O error; `finish` reports it.
-            if s.send(full).is_err() {
-                self.sender = None;
-            }
-        }
-    }
-
     /// Flushes the last records and waits for the writer; its I/O error, if any.
-    pub fn finish(mut self) -> io::Result<()> {
-        self.send();
-        self.sender = None;
-        match self.worker.take().map(std::thread::JoinHandle::join) {
-            Some(Ok(result)) => result,
-            Some(Err(_)) => Err(io::Error::other("the CSV writer thread panicked")),
-            None => Ok(()),
-        }
+    pub fn finish(self) -> io::Result<()> {
+        self.0.finish()
     }
 }
 
 impl crate::runner::Observer for CsvStream {
     fn record(&mut self, record: &Record) {
-        self.chunk.push(*record);
-        if self.chunk.len() >= CHUNK {
-            self.send();
-        }
+        self.0.push(*record);
     }
 }
 
