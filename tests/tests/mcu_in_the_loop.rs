@@ -8,7 +8,10 @@
 //!   and the check reports the first line that differs;
 //! - faults through the image: sensors that stop trip Failsafe on the same tick as in
 //!   process; a corrupt frame and line noise are counted, not applied;
-//! - QEMU's lifetime: gone after the run and after an error.
+//! - QEMU's lifetime: gone after the run and after an error;
+//! - real time: `node-uart` paced by its own timer (SysTick at the control period), QEMU
+//!   without `-icount`, the plant on the wall clock: the rate and the overruns are checked,
+//!   not the bits.
 //!
 //! Runs under `cargo xtask mcu loop` (`AUV_MCU_IMAGES`); elsewhere each test says why not.
 
@@ -20,7 +23,7 @@ use host_sim::link::qemu::{self, QemuOptions, Transport};
 use host_sim::link::{self, FlightComputer, Kind, LinkError, OperatorCommand};
 use host_sim::scenario::Scenario;
 use integration_tests::mcu::{self, Images};
-use integration_tests::scenarios::{HEADING_STEP, first_difference, workspace};
+use integration_tests::scenarios::{HEADING_STEP, HilScenario, first_difference, workspace};
 use protocol::{ActuatorFrame, Message, SensorFrame, Status, Transmitter};
 
 /// Every scenario the image can fly: not those with simulated on-board devices
@@ -153,6 +156,88 @@ fn the_uart_image_flies_the_heading_step_bit_identical_to_in_process() {
     )
     .unwrap();
     println!("uart: {}", report.lines.join(";"));
+}
+
+/// The heading step at 25 Hz for 20 s. The emulated UART hands over one byte per QEMU
+/// main-loop round trip, and a tick's frames must fit in a period: at 50 Hz they no longer
+/// do (sensor frames arrive late, `SENSOR_STALE`). At 25 Hz the bus adds a 40 ms period of
+/// delay, so the step overshoots more than at 100 Hz in lock-step (about 8 % against
+/// 0.4 %): docs/faults.md row 4.
+const REALTIME_HEADING_STEP: HilScenario = HilScenario {
+    name: "remus_heading_step_25hz",
+    source: "remus_heading_step",
+    replace: &[
+        ("duration = ", "duration = 20.0"),
+        ("control_rate = ", "control_rate = 25.0"),
+        ("start = ", "start = 2.0"),
+    ],
+};
+
+#[test]
+fn the_uart_image_paced_by_its_timer_keeps_the_rate_in_real_time() {
+    let Some(images) = mcu::images("uart_realtime") else {
+        return;
+    };
+    let results = mcu::results_dir("uart_realtime");
+    let scenario = load(&REALTIME_HEADING_STEP.write(&results));
+    let options = QemuOptions {
+        timing: link::Timing::Realtime,
+        ..options(&images, Transport::Uart)
+    };
+    let mut link = qemu::open(&options, scenario.preset, scenario.period)
+        .unwrap_or_else(|e| panic!("real time: {e}"));
+    let started = Instant::now();
+    let run = fly(&scenario, &mut link);
+    let wall = started.elapsed().as_secs_f64();
+    drop(link);
+    let report = run.report.expect("report");
+    std::fs::write(
+        results.join("realtime_heading_step.json"),
+        format!("{:#}\n", report.json),
+    )
+    .unwrap();
+    println!(
+        "uart real time: {}; {wall:.2} s wall",
+        report.lines.join(";")
+    );
+    let number = |key: &str| {
+        report.json[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("report without {key}: {}", report.json))
+    };
+    let (steps, periods, overruns) = (number("steps"), number("timer_periods"), number("overruns"));
+    let ticks = f64::from(u32::try_from(run.records.len()).unwrap());
+    // The image's own timer kept the control rate: as many periods as the plant's ticks on
+    // the wall clock (the image boots before tick 0 and ends after the last), one step in
+    // each but those skipped after an overrun, and few overruns (each is a host stall in
+    // the middle of a step: QEMU's clock is the host's).
+    assert!(
+        (periods - ticks).abs() <= 0.03 * ticks + 5.0,
+        "{periods} timer periods for {ticks} plant ticks"
+    );
+    assert!(
+        steps >= 0.97 * periods && steps <= periods,
+        "{steps} steps in {periods} timer periods"
+    );
+    assert!(overruns <= 0.01 * periods, "{overruns} overruns");
+    assert!(
+        (wall - 20.0).abs() < 3.0,
+        "20 s simulated took {wall:.2} s of wall time"
+    );
+    // And the image flew the vehicle: armed by the operator, then turned towards 45°.
+    let armed = run
+        .records
+        .iter()
+        .position(|r| r.mode == protocol::Mode::Autopilot)
+        .expect("the image never reached Autopilot");
+    let turned = run.records.iter().skip(armed).any(|r| {
+        let heading = r.euler[2].to_degrees();
+        r.faults == 0 && (35.0..55.0).contains(&heading)
+    });
+    assert!(
+        turned,
+        "the image never turned the vehicle to 45° ± 10° before a fault"
+    );
 }
 
 #[test]

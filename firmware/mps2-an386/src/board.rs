@@ -32,6 +32,17 @@ fn panic(info: &core::panic::PanicInfo) -> ! {
     exit(false)
 }
 
+#[allow(unsafe_code)] // cortex-m-rt requires the default handler to be an `unsafe fn`.
+#[exception]
+unsafe fn DefaultHandler(irqn: i16) {
+    if irqn == crate::uart::UART0_RX_IRQ as i16 {
+        crate::uart::on_receive_interrupt();
+    } else {
+        defmt::error!("unexpected interrupt {=i16}", irqn);
+        exit(false)
+    }
+}
+
 #[allow(unsafe_code)] // cortex-m-rt requires the HardFault handler to be an `unsafe fn`.
 #[exception]
 unsafe fn HardFault(frame: &ExceptionFrame) -> ! {

@@ -10,6 +10,7 @@ use auv_frame_stream::{ConfigStatus, Timing};
 use auv_node::{Node, NodeConfig};
 
 use crate::link::{ByteLink, Control, StreamBus};
+use crate::realtime;
 
 /// A configured node.
 pub struct Booted {
@@ -30,8 +31,10 @@ pub enum BootError {
     Refused(ConfigStatus),
 }
 
-/// Waits for the simulator's configuration and answers it. These images step in lock-step
-/// only: a configuration asking for real time is refused (`ConfigStatus::Timing`).
+/// Waits for the simulator's configuration and answers it. Real time needs a link that can
+/// be polled ([`ByteLink::POLLED`]: the UART, not semihosting) and a period the timer
+/// reaches ([`realtime::reload`]); otherwise it is refused (`ConfigStatus::Timing`,
+/// `ConfigStatus::Period`).
 ///
 /// # Errors
 /// [`BootError`] when no configuration came or it was refused.
@@ -48,7 +51,7 @@ pub fn configure<L: ByteLink>(bus: &mut StreamBus<L>) -> Result<Booted, BootErro
         config.period_us,
         config.timing
     );
-    let built = build(config.preset(), config.period_us, config.timing);
+    let built = build(config.preset(), config.period_us, config.timing, L::POLLED);
     let status = built
         .as_ref()
         .err()
@@ -65,10 +68,15 @@ pub fn configure<L: ByteLink>(bus: &mut StreamBus<L>) -> Result<Booted, BootErro
         .map_err(BootError::Refused)
 }
 
-fn build(preset: &str, period_us: u32, timing: Timing) -> Result<Node, ConfigStatus> {
+fn build(preset: &str, period_us: u32, timing: Timing, polled: bool) -> Result<Node, ConfigStatus> {
     let preset = Preset::from_name(preset).ok_or(ConfigStatus::UnknownPreset)?;
     if timing == Timing::Realtime {
-        return Err(ConfigStatus::Timing);
+        if !polled {
+            return Err(ConfigStatus::Timing);
+        }
+        if realtime::reload(period_us).is_none() {
+            return Err(ConfigStatus::Period);
+        }
     }
     // The node derives dt from the period as the host builds do (`NodeConfig::dt`), so the
     // two step with the same bits.

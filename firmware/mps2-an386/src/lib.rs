@@ -7,7 +7,8 @@
 //! - `node-semihosting` and `node-uart`: the autopilot node (`auv_node::Node`: frames in,
 //!   E2E check, one control step, frames out) on a byte stream ([`link::StreamBus`], the
 //!   `auv-frame-stream` format), configured by the simulator at boot ([`boot`]), stepping once
-//!   per simulator sync ([`lockstep`]; a real-time configuration is refused). The
+//!   per simulator sync ([`lockstep`]) or, over the UART, paced by SysTick at the control
+//!   period ([`realtime`]). The
 //!   transport is chosen at build time by the binary: [`semihosting`] files (the host's
 //!   FIFOs; fast, QEMU only) or the [`uart`] (polled MMIO, the path a board's UART or
 //!   USB-serial bridge takes).
@@ -22,6 +23,7 @@ pub mod cost;
 pub mod link;
 pub mod lockstep;
 pub mod node;
+pub mod realtime;
 pub mod semihosting;
 pub mod stack;
 pub mod uart;

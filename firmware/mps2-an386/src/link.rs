@@ -34,6 +34,28 @@ pub trait ByteLink {
     /// # Errors
     /// [`LinkClosed`] when the other end is gone.
     fn write(&mut self, bytes: &[u8]) -> Result<(), LinkClosed>;
+
+    /// True for a link [`Self::read_available`] can poll without waiting (a UART); a link
+    /// whose reads stop the CPU until the host writes (semihosting) cannot run in real time.
+    const POLLED: bool = false;
+
+    /// Switches to the receive path [`Self::read_available`] uses (a receive interrupt),
+    /// before the real-time loop starts.
+    fn listen(&mut self) {}
+
+    /// True when [`Self::read_available`] would return bytes.
+    fn pending(&self) -> bool {
+        false
+    }
+
+    /// Takes the bytes that are waiting, without waiting: 0 when none. Only links with
+    /// [`Self::POLLED`] implement it; for the others it never reads.
+    ///
+    /// # Errors
+    /// [`LinkClosed`] at the end of the stream.
+    fn read_available(&mut self, _buffer: &mut [u8]) -> Result<usize, LinkClosed> {
+        Ok(0)
+    }
 }
 
 /// Bytes kept between reads.
@@ -227,6 +249,35 @@ impl<L: ByteLink> StreamBus<L> {
         }
     }
 
+    /// Decodes what the link has delivered so far into the queue, never waiting
+    /// ([`ByteLink::read_available`]), up to a control packet or a full queue; the packets
+    /// now queued. The real-time loop's receive path.
+    ///
+    /// # Errors
+    /// [`LinkClosed`] at the end of the stream.
+    pub fn receive_available(&mut self) -> Result<usize, LinkClosed> {
+        if self.closed {
+            return Err(LinkClosed);
+        }
+        loop {
+            let queued = self.decode_buffered();
+            if self.start < self.end || self.control.is_some() || queued == QUEUE_LEN {
+                return Ok(queued);
+            }
+            match self.link.read_available(&mut self.buffer) {
+                Ok(0) => return Ok(queued),
+                Ok(count) => {
+                    self.start = 0;
+                    self.end = count.min(RECEIVE_BUFFER);
+                }
+                Err(closed) => {
+                    self.closed = true;
+                    return Err(closed);
+                }
+            }
+        }
+    }
+
     /// Adds bytes received elsewhere (an interrupt's queue) to those to decode; the bytes
     /// that did not fit.
     pub fn extend(&mut self, bytes: impl Iterator<Item = u8>) -> usize {
@@ -326,6 +377,11 @@ impl<L: ByteLink> StreamBus<L> {
     /// The decoder's counters.
     pub fn stats(&self) -> DecoderStats {
         *self.decoder.stats()
+    }
+
+    /// The link.
+    pub fn link(&self) -> &L {
+        &self.link
     }
 
     /// The link.

@@ -1,12 +1,14 @@
 //! The node image's program: boot, configure, run, report, exit.
 
 use auv_frame_stream::{RunReport, Timing};
+use cortex_m::peripheral::SYST;
 
 use crate::board;
 use crate::boot::{self, Booted};
 use crate::cost::{self, Calibration, Histogram};
 use crate::link::{ByteLink, StreamBus};
 use crate::lockstep;
+use crate::realtime;
 use crate::stack::{self, Painted};
 
 /// Runs the node on `link` and exits (QEMU's exit status 0 after a complete run).
@@ -17,16 +19,23 @@ pub fn main<L: ByteLink>(link: L) -> ! {
     };
     cost::start(&mut peripherals.SYST);
     let calibration = cost::calibrate();
-    let ok = serve(link, calibration, stack::paint());
+    let ok = serve(link, &mut peripherals.SYST, calibration, stack::paint());
     board::exit(ok)
 }
 
 /// Everything after the stack is painted (the node lives in this frame).
 #[inline(never)]
-fn serve<L: ByteLink>(link: L, calibration: Calibration, painted: Painted) -> bool {
+fn serve<L: ByteLink>(
+    link: L,
+    systick: &mut SYST,
+    calibration: Calibration,
+    painted: Painted,
+) -> bool {
     let mut bus = StreamBus::new(link);
     let Booted {
-        mut node, timing, ..
+        mut node,
+        timing,
+        period_us,
     } = match boot::configure(&mut bus) {
         Ok(booted) => booted,
         Err(error) => {
@@ -35,9 +44,17 @@ fn serve<L: ByteLink>(link: L, calibration: Calibration, painted: Painted) -> bo
         }
     };
     let mut costs = Histogram::new();
-    let ended = match timing {
-        Timing::Lockstep => lockstep::run(&mut node, &mut bus, &calibration, &mut costs),
-        Timing::Realtime => lockstep::Ended::Closed,
+    let mut timer_periods = 0;
+    let ended = match (timing, realtime::reload(period_us)) {
+        (Timing::Lockstep, _) => lockstep::run(&mut node, &mut bus, &calibration, &mut costs),
+        (Timing::Realtime, Some(reload)) => {
+            let run = realtime::run(&mut node, &mut bus, systick, reload);
+            defmt::info!("real time: {}", run);
+            timer_periods = run.periods;
+            run.ended
+        }
+        // Refused at boot.
+        (Timing::Realtime, None) => lockstep::Ended::Closed,
     };
     let stream = bus.stats();
     let report = RunReport {
@@ -54,7 +71,7 @@ fn serve<L: ByteLink>(link: L, calibration: Calibration, painted: Painted) -> bo
         stream_packets: stream.packets,
         stream_errors: stream.errors,
         overruns: node.status().map_or(0, |status| status.overruns),
-        timer_periods: 0,
+        timer_periods,
     };
     let _ = bus.send_end_of_run(&report.to_bytes());
     defmt::info!("run ended ({}): {}", ended, report);

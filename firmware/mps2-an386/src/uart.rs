@@ -8,7 +8,9 @@
 //! not read before the next arrives is an overrun on hardware (QEMU holds the next one back
 //! instead, one byte per main-loop round trip).
 
-use core::sync::atomic::{AtomicBool, Ordering};
+use core::sync::atomic::{AtomicBool, AtomicU8, AtomicU32, AtomicUsize, Ordering};
+
+use cortex_m::peripheral::NVIC;
 
 use crate::link::{ByteLink, LinkClosed};
 
@@ -33,6 +35,78 @@ const BAUD_115200: u32 = 217;
 
 static TAKEN: AtomicBool = AtomicBool::new(false);
 
+/// Bytes the receive interrupt queues for the loop (a power of two).
+const RX_RING: usize = 512;
+
+/// Received bytes, from the interrupt (the only writer) to the loop (the only reader).
+struct Ring {
+    bytes: [AtomicU8; RX_RING],
+    /// Bytes written (wrapping).
+    head: AtomicUsize,
+    /// Bytes read (wrapping).
+    tail: AtomicUsize,
+    /// Bytes lost to a full ring.
+    dropped: AtomicU32,
+}
+
+static RX: Ring = Ring {
+    bytes: [const { AtomicU8::new(0) }; RX_RING],
+    head: AtomicUsize::new(0),
+    tail: AtomicUsize::new(0),
+    dropped: AtomicU32::new(0),
+};
+
+impl Ring {
+    fn push(&self, byte: u8) {
+        let head = self.head.load(Ordering::Relaxed);
+        if head.wrapping_sub(self.tail.load(Ordering::Acquire)) >= RX_RING {
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+            return;
+        }
+        if let Some(slot) = self.bytes.get(head % RX_RING) {
+            slot.store(byte, Ordering::Relaxed);
+        }
+        self.head.store(head.wrapping_add(1), Ordering::Release);
+    }
+
+    fn pop(&self) -> Option<u8> {
+        let tail = self.tail.load(Ordering::Relaxed);
+        if tail == self.head.load(Ordering::Acquire) {
+            return None;
+        }
+        let byte = self.bytes.get(tail % RX_RING)?.load(Ordering::Relaxed);
+        self.tail.store(tail.wrapping_add(1), Ordering::Release);
+        Some(byte)
+    }
+}
+
+/// UART0's receive interrupt handler (the board's `DefaultHandler` calls it for
+/// [`UART0_RX_IRQ`]): moves the waiting byte into the ring the loop reads.
+pub fn on_receive_interrupt() {
+    let uart = Uart { base: UART0 };
+    while let Some(byte) = uart.try_read() {
+        RX.push(byte);
+    }
+}
+
+/// Bytes the receive interrupt dropped because the loop did not read them in time.
+pub fn dropped() -> u32 {
+    RX.dropped.load(Ordering::Relaxed)
+}
+
+/// The UART0 interrupt line.
+#[derive(Clone, Copy)]
+struct Uart0Rx;
+
+#[allow(unsafe_code)] // the trait is `unsafe`: the number must be the line's.
+// SAFETY: IRQ 0 is UART0's receive interrupt on mps2-an386 (QEMU's board and the AN386
+// application note).
+unsafe impl cortex_m::interrupt::InterruptNumber for Uart0Rx {
+    fn number(self) -> u16 {
+        UART0_RX_IRQ
+    }
+}
+
 /// UART0, enabled for transmit and receive at 115 200 baud.
 pub struct Uart {
     base: usize,
@@ -52,13 +126,8 @@ impl Uart {
         Some(uart)
     }
 
-    /// Raises the receive interrupt for every byte received.
-    pub fn listen(&mut self) {
-        self.write_register(CTRL, CTRL_TX_ENABLE | CTRL_RX_ENABLE | CTRL_RX_INTERRUPT);
-    }
-
     /// The received byte, if one is waiting (clears the receive interrupt).
-    pub fn try_read(&mut self) -> Option<u8> {
+    fn try_read(&self) -> Option<u8> {
         if self.read_register(STATE) & STATE_RX_FULL == 0 {
             return None;
         }
@@ -123,5 +192,38 @@ impl ByteLink for Uart {
             self.write_byte(byte);
         }
         Ok(())
+    }
+
+    const POLLED: bool = true;
+
+    /// Receives through the interrupt from now on: every byte raises IRQ 0, whose handler
+    /// ([`on_receive_interrupt`]) queues it, so the loop can sleep (`wfi`) until a byte or
+    /// its timer wakes it. (Polled, QEMU hands over one byte per round trip of its main loop
+    /// and a busy loop starves that: too slow for a real-time frame rate.)
+    fn listen(&mut self) {
+        self.write_register(CTRL, CTRL_TX_ENABLE | CTRL_RX_ENABLE | CTRL_RX_INTERRUPT);
+        #[allow(unsafe_code)] // unmasking is `unsafe` because it can break critical sections.
+        // SAFETY: the handler only touches the ring and UART0's receive registers, which no
+        // critical section guards.
+        unsafe {
+            NVIC::unmask(Uart0Rx);
+        }
+    }
+
+    fn pending(&self) -> bool {
+        RX.tail.load(Ordering::Relaxed) != RX.head.load(Ordering::Acquire)
+    }
+
+    /// The bytes the receive interrupt queued, without waiting.
+    fn read_available(&mut self, buffer: &mut [u8]) -> Result<usize, LinkClosed> {
+        let mut count = 0;
+        for slot in buffer.iter_mut() {
+            let Some(byte) = RX.pop() else {
+                break;
+            };
+            *slot = byte;
+            count += 1;
+        }
+        Ok(count)
     }
 }

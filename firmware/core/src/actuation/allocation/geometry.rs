@@ -77,8 +77,13 @@ pub(super) fn unit(axis: Axis) -> Vector3<f32> {
 }
 
 /// The column of B of a tail fin at hull angle `angle`: (1/4, −sin φ/2, cos φ/2).
+///
+/// With the core's f32 sine and cosine, not libm's: `libm::sinf`/`cosf` work in f64, which
+/// the Cortex-M4F emulates in software, and they were the image's only f64 code (about
+/// 11 KiB of flash with their argument reduction and the soft-float routines).
 pub(super) fn fin_column(angle: f32) -> Vector3<f32> {
-    axes(0.25, -0.5 * libm::sinf(angle), 0.5 * libm::cosf(angle))
+    let (sin, cos) = crate::math::trig::sin_cos(angle);
+    axes(0.25, -0.5 * sin, 0.5 * cos)
 }
 
 /// Rejects non-finite numbers, bad limits, bad sail planes and a non-positive roll moment.
