@@ -15,6 +15,7 @@
 //! mcu loop               the node image flies every scenario under QEMU, bit-identical to
 //!                        in-process; fault, can-fail and QEMU-lifetime tests; step costs
 //! mcu bless              write what `mcu run` and `mcu loop` measured to ci/expected/mcu/
+//! mcu profile            the node image's instructions per function and phase (exec trace)
 //! board build|check|bless
 //!                        the STM32G474 board image: build and check flash/RAM budgets; also
 //!                        compare the figures with ci/expected/board/; rewrite that file
@@ -45,6 +46,7 @@ mod mcu_loop;
 mod mutants;
 mod plan;
 mod process;
+mod profile;
 mod repo;
 mod setup;
 mod smoke;
@@ -65,6 +67,7 @@ usage: cargo xtask <command>
   mcu build|run|size|core    MCU images: build / trace under QEMU + digest check / sizes / core libs
   mcu loop                   the node image flies every scenario under QEMU (bit-identical)
   mcu bless                  regenerate ci/expected/mcu/ from `mcu run` and `mcu loop`
+  mcu profile [-- <run args>] where the node image's instructions go, per function (QEMU exec trace)
   board build|check|bless    STM32G474 board image: build + budgets / + ci/expected/board/ / rewrite it
   qemu [--no-icount] <ELF>   run a firmware ELF under QEMU with defmt decoding
   vm [--force-vm] -- <cmd>   run <cmd> with vcan up (natively or in a virtme-ng VM)
@@ -103,6 +106,10 @@ fn run() -> Result<ExitCode> {
         ["mcu", "bless"] => mcu::run_and_compare(&repo, true)
             .and_then(|()| mcu_loop::run(&repo, true))
             .map(|_| ExitCode::SUCCESS),
+        ["mcu", "profile"] => profile::run(&repo, &[]).map(|()| ExitCode::SUCCESS),
+        ["mcu", "profile", "--", rest @ ..] => {
+            profile::run(&repo, rest).map(|()| ExitCode::SUCCESS)
+        }
         ["mcu", "size"] => mcu::size(&repo).map(|_| ExitCode::SUCCESS),
         ["mcu", "core"] => mcu::build_core(&repo).map(|_| ExitCode::SUCCESS),
         ["board", "build"] => board::build_and_size(&repo).map(|()| ExitCode::SUCCESS),
