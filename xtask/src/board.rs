@@ -10,7 +10,9 @@
 //!   runs on a board);
 //! - no section lies in the parameter pages (`__params_start`..`__params_end`);
 //!
-//! and compares the figures with `ci/expected/board/sizes.txt`.
+//! and compares the figures with `ci/expected/board/sizes.txt`. The CI stage first runs
+//! clippy on the image's workspace with warnings denied ([`clippy`]: the root workspace's
+//! clippy stage does not reach it).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -125,8 +127,24 @@ pub fn build_and_size(repo: &Repo) -> Result<()> {
     Ok(())
 }
 
-/// `board check` (the CI stage) / `board bless`: build, budgets, expected figures.
+/// `board clippy`: clippy on the image's own workspace (the thumbv7em target, build-std as
+/// for the build), every warning an error.
+pub fn clippy(repo: &Repo) -> Result<()> {
+    let toolchain = ThumbToolchain::detect()?;
+    let target_dir = repo.board_target_dir()?;
+    let sh = repo.shell()?;
+    sh.change_dir(repo.board_dir());
+    toolchain
+        .cargo(&sh, &["clippy", "--release", "--target-dir"])
+        .arg(&target_dir)
+        .args(["--", "-D", "warnings"])
+        .run()?;
+    Ok(())
+}
+
+/// `board check` (the CI stage) / `board bless`: clippy, build, budgets, expected figures.
 pub fn check(repo: &Repo, bless: bool) -> Result<()> {
+    clippy(repo)?;
     let elf = build(repo)?;
     refuse_checkout_paths(repo, &elf)?;
     let figures = measure(&elf)?;

@@ -115,7 +115,7 @@ const STAGES: &[Stage] = &[
     },
     Stage {
         name: "board",
-        what: "STM32G474 board image: build, flash/RAM budgets, ci/expected/board/sizes.txt",
+        what: "STM32G474 board image: clippy -D warnings, build, flash/RAM budgets, ci/expected/board/sizes.txt",
         run: |repo| board::check(repo, false),
     },
     Stage {

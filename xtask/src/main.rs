@@ -16,8 +16,9 @@
 //!                        in-process; fault, can-fail and QEMU-lifetime tests; step costs
 //! mcu bless              write what `mcu run` and `mcu loop` measured to ci/expected/mcu/
 //! mcu profile            the node image's instructions per function and phase (exec trace)
-//! board build|check|bless
-//!                        the STM32G474 board image: build and check flash/RAM budgets; also
+//! board build|clippy|check|bless
+//!                        the STM32G474 board image: build and check flash/RAM budgets; clippy
+//!                        -D warnings on its workspace; check = clippy + build + budgets +
 //!                        compare the figures with ci/expected/board/; rewrite that file
 //! qemu [--no-icount] ELF run any firmware ELF under QEMU, defmt decoded
 //! vm [--force-vm] -- CMD run CMD with vcan0/vcan1 up (natively if the kernel has vcan, else
@@ -68,7 +69,9 @@ usage: cargo xtask <command>
   mcu loop                   the node image flies every scenario under QEMU (bit-identical)
   mcu bless                  regenerate ci/expected/mcu/ from `mcu run` and `mcu loop`
   mcu profile [-- <run args>] where the node image's instructions go, per function (QEMU exec trace)
-  board build|check|bless    STM32G474 board image: build + budgets / + ci/expected/board/ / rewrite it
+  board build|clippy|check|bless
+                             STM32G474 board image: build + budgets / clippy -D warnings /
+                             clippy + build + ci/expected/board/ / rewrite it
   qemu [--no-icount] <ELF>   run a firmware ELF under QEMU with defmt decoding
   vm [--force-vm] -- <cmd>   run <cmd> with vcan up (natively or in a virtme-ng VM)
   hil [--force-vm]           the HIL suite over vcan (one VM boot)
@@ -113,6 +116,7 @@ fn run() -> Result<ExitCode> {
         ["mcu", "size"] => mcu::size(&repo).map(|_| ExitCode::SUCCESS),
         ["mcu", "core"] => mcu::build_core(&repo).map(|_| ExitCode::SUCCESS),
         ["board", "build"] => board::build_and_size(&repo).map(|()| ExitCode::SUCCESS),
+        ["board", "clippy"] => board::clippy(&repo).map(|()| ExitCode::SUCCESS),
         ["board", "check"] => board::check(&repo, false).map(|()| ExitCode::SUCCESS),
         ["board", "bless"] => board::check(&repo, true).map(|()| ExitCode::SUCCESS),
         ["qemu", elf] => mcu::qemu(&repo, std::path::Path::new(elf), true),

@@ -5,7 +5,7 @@
 //!
 //! | item | why | how |
 //! |---|---|---|
-//! | rustc-web cargo-web rust-web-src | thumbv7em build without a rustup target | apt |
+//! | rustc-web cargo-web rust-web-src rust-web-clippy | thumbv7em build (and the board's clippy) without a rustup target | apt |
 //! | gcc-arm-none-eabi | `arm-none-eabi-ld` / `-size` / `-nm` (MCU and board images) | apt |
 //! | can-utils | candump/cansend/cangen: a bus peer we did not write | apt |
 //! | linux-image-amd64 busybox-static | the VM's kernel (vcan module) and initramfs | apt, no recommends |
@@ -31,7 +31,7 @@ use crate::toolchain;
 /// Debian packages from the main archive.
 const APT_PACKAGES: &[&str] = &["gcc-arm-none-eabi", "can-utils"];
 /// Debian's Rust, only needed where rustup has no thumbv7em target.
-const APT_RUST_PACKAGES: &[&str] = &["rustc-web", "cargo-web", "rust-web-src"];
+const APT_RUST_PACKAGES: &[&str] = &["rustc-web", "cargo-web", "rust-web-src", "rust-web-clippy"];
 /// The VM's kernel and the busybox virtme-ng builds its initramfs from.
 const APT_NO_RECOMMENDS: &[&str] = &["linux-image-amd64", "busybox-static"];
 /// QEMU must come from backports (the image's qemu-utils 10 conflicts with bookworm's 7.2).
