@@ -4,7 +4,7 @@
 //! [`frame`]) → the operator's commands for k (scenario events first, then the manoeuvre's
 //! [`operator`]) → [`FlightComputer::exchange`] → actuator frame k (its echoed tick is
 //! checked; with PWM fins, `[onboard] fins = "pwm"`, the surface commands are read from
-//! the board's PWM outputs instead, [`board`]) → the scenario's actuator faults due at k jam
+//! the board's PWM outputs instead, `board`) → the scenario's actuator faults due at k jam
 //! their actuators → the plant integrates `substeps` steps with those surfaces and that rpm. The
 //! record of tick k holds the true state at k·T, before the step. Nothing here reads a clock
 //! (except the optional per-phase profile, which is never logged), so the same scenario gives
