@@ -82,7 +82,7 @@ fn pwm_fins_fly_the_step_like_the_frames_fins() {
         fin.to_degrees()
     );
     // Half a count is 0.015° of fin. The closed loop answers the rounding of every command
-    // (measured: 0.49 mm of depth, 0.032° of pitch, 0.096° of fin state at worst): within
+    // (measured: 0.47 mm of depth, 0.032° of pitch, 0.096° of fin state at worst): within
     // one MS5837 count (0.99 mm) of depth, 0.1° of pitch and 0.2° of fin.
     assert!(depth < 0.99e-3, "{depth} m");
     assert!(pitch.to_degrees() < 0.1, "{pitch} rad");
