@@ -84,6 +84,8 @@ pub const TICKS_PER_INSTRUCTION: f64 = 3.2;
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(5);
 /// How long QEMU may take to open the stream and answer the configuration.
 const BOOT_TIMEOUT: Duration = Duration::from_secs(60);
+/// How often the boot wait looks whether QEMU is still running.
+const BOOT_POLL: Duration = Duration::from_millis(100);
 /// How long the image may take to send its report and exit after the end-of-run marker.
 const FINISH_TIMEOUT: Duration = Duration::from_secs(10);
 
@@ -193,12 +195,20 @@ impl QemuProcess {
         let _ = std::fs::remove_dir_all(self.dir.path());
     }
 
+    /// QEMU's exit code once it has exited (-1 for a signal); `None` while it runs.
+    fn exit_code(&mut self) -> Option<i32> {
+        match self.child.try_wait() {
+            Ok(Some(status)) => Some(status.code().unwrap_or(-1)),
+            _ => None,
+        }
+    }
+
     /// Waits up to `timeout` for QEMU to exit; its exit code (`None`: still running).
     fn wait_exit(&mut self, timeout: Duration) -> Option<i32> {
         let started = Instant::now();
         while started.elapsed() < timeout {
-            if let Ok(Some(status)) = self.child.try_wait() {
-                return Some(status.code().unwrap_or(-1));
+            if let Some(code) = self.exit_code() {
+                return Some(code);
             }
             std::thread::sleep(Duration::from_millis(5));
         }
@@ -482,12 +492,26 @@ fn configure(
         preset: preset.name(),
     })
     .map_err(|e| setup(format!("sending the configuration: {e:?}")))?;
-    let answer = bus.wait_control(BOOT_TIMEOUT).map_err(|e| {
-        setup(format!(
-            "the image closed its stream: {e:?}\n{}",
-            process.stderr()
-        ))
-    })?;
+    // In slices, so that an image that stops at boot (a failed self-test, a fault) is
+    // reported when QEMU exits, not after the whole timeout.
+    let started = Instant::now();
+    let answer = loop {
+        let answer = bus.wait_control(BOOT_POLL).map_err(|e| {
+            setup(format!(
+                "the image closed its stream: {e:?}\n{}",
+                process.stderr()
+            ))
+        })?;
+        if answer.is_some() || started.elapsed() >= BOOT_TIMEOUT {
+            break answer;
+        }
+        if let Some(code) = process.exit_code() {
+            return Err(setup(format!(
+                "QEMU exited (status {code}) before the image answered the configuration\n{}",
+                process.stderr()
+            )));
+        }
+    };
     match answer {
         Some(Control::Ready(ConfigStatus::Accepted)) => Ok(()),
         Some(Control::Ready(status)) => Err(setup(format!(
@@ -744,5 +768,42 @@ mod tests {
         };
         assert!(!dir.exists());
         let _ = std::fs::remove_dir_all(&base);
+    }
+
+    /// A stand-in for QEMU that opens the image's end of the FIFOs, takes the first byte of
+    /// the configuration and exits with status 3 without answering (an image that stops at
+    /// boot).
+    #[test]
+    fn an_image_that_stops_at_boot_is_reported_when_qemu_exits() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("stops-at-boot");
+        std::fs::create_dir_all(&dir).unwrap();
+        let fake = dir.join("fake-qemu");
+        std::fs::write(
+            &fake,
+            "#!/bin/sh\nexec 3<to-node 4>from-node\nhead -c 1 <&3 >/dev/null\nexit 3\n",
+        )
+        .unwrap();
+        std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let options = QemuOptions {
+            elf: Some(fake.clone()),
+            qemu: fake.clone().into_os_string(),
+            ..QemuOptions::default()
+        };
+        let started = Instant::now();
+        let error = open(&options, Preset::Remus100, 0.01)
+            .err()
+            .expect("no answer");
+        assert!(
+            error.to_string().contains("QEMU exited (status 3)"),
+            "{error}"
+        );
+        // Not the boot timeout (60 s).
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "{:?}",
+            started.elapsed()
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
