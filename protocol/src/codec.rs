@@ -1,35 +1,32 @@
 //! Message <-> frame: postcard body inside the E2E header, padded to a CAN FD size.
 //!
-//! [`decode`] accepts a frame only when every one of these holds, in this order, and says
-//! which one failed otherwise:
+//! Every kind has one frame length ([`crate::layout::frame_len`]): header + its longest
+//! body, rounded up to a CAN FD size; a shorter body (only a manual command's axes demand)
+//! is zero-padded to it. [`decode`] accepts a frame only when every one of these holds, in
+//! this order, and says which one failed otherwise:
 //!
 //! 1. the CAN ID is in the table ([`DecodeError::UnknownId`]);
-//! 2. the length is a CAN FD size of at least the 3-byte header ([`DecodeError::BadLength`]);
+//! 2. the length is the kind's frame length ([`DecodeError::BadLength`]);
 //! 3. the CRC over counter, body, padding, data ID and length matches ([`DecodeError::Crc`]);
 //! 4. the bytes after the header start with a postcard body of the ID's type
 //!    ([`DecodeError::Body`]);
 //! 5. every byte after the body is zero ([`DecodeError::BadPadding`]);
-//! 6. the body is the one postcard would write for the decoded value: no over-long varints
-//!    ([`DecodeError::NonCanonical`]);
-//! 7. the frame has exactly the smallest CAN FD size for header + body
-//!    ([`DecodeError::BadLength`]);
-//! 8. a heartbeat names the node of its CAN ID ([`DecodeError::NodeMismatch`]).
+//! 6. the body is the one postcard would write for the decoded value: no over-long enum
+//!    index ([`DecodeError::NonCanonical`]);
+//! 7. a heartbeat names the node of its CAN ID ([`DecodeError::NodeMismatch`]).
 //!
 //! So a message has exactly one valid frame per counter value. Decoding never panics and
 //! never allocates, whatever the bytes.
 
-use postcard::experimental::max_size::MaxSize;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::e2e::{self, E2eError, HEADER_LEN, MAX_BODY_LEN};
 use crate::id::{MessageKind, Stream};
-use crate::message::{
-    ActuatorFrame, Heartbeat, ManualCommand, Message, ModeRequest, ParamAck, ParamGet, ParamSet,
-    SensorFrame, Setpoint, Status,
-};
+use crate::layout::frame_len;
+use crate::message::Message;
 use auv_bus::Frame;
-use auv_bus::dlc::{self, MAX_FRAME_LEN};
+use auv_bus::dlc::MAX_FRAME_LEN;
 
 /// A frame that passed every check.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,8 +47,7 @@ pub struct Decoded {
 pub enum DecodeError {
     /// The CAN ID is not in the protocol's table.
     UnknownId(u16),
-    /// Length not a CAN FD size, shorter than the header, or not the smallest size for the
-    /// body it carries.
+    /// Length not the one frame length of the ID's kind.
     BadLength,
     /// A byte after the body is not zero.
     BadPadding,
@@ -88,7 +84,7 @@ impl core::error::Error for DecodeError {}
 pub enum BodyError {
     /// The frame ended inside the body.
     Truncated,
-    /// A varint ran too long or overflowed its type.
+    /// An enum index ran too long as a varint, or overflowed.
     BadVarint,
     /// A value outside its type: unknown enum variant, node ID above 127, bad bool.
     BadValue,
@@ -132,50 +128,6 @@ impl core::fmt::Display for EncodeError {
 
 impl core::error::Error for EncodeError {}
 
-const fn fits_one_frame<T: MaxSize>() -> bool {
-    HEADER_LEN + T::POSTCARD_MAX_SIZE <= MAX_FRAME_LEN
-}
-
-// Compile-time proof that every message, at its largest, fits one CAN FD frame with the
-// E2E header. Adding a field that breaks this fails the build, not a test.
-const _: () = assert!(
-    fits_one_frame::<ActuatorFrame>(),
-    "ActuatorFrame > 64 bytes"
-);
-const _: () = assert!(fits_one_frame::<SensorFrame>(), "SensorFrame > 64 bytes");
-const _: () = assert!(fits_one_frame::<ModeRequest>(), "ModeRequest > 64 bytes");
-const _: () = assert!(
-    fits_one_frame::<ManualCommand>(),
-    "ManualCommand > 64 bytes"
-);
-const _: () = assert!(fits_one_frame::<Setpoint>(), "Setpoint > 64 bytes");
-const _: () = assert!(fits_one_frame::<Status>(), "Status > 64 bytes");
-const _: () = assert!(fits_one_frame::<ParamSet>(), "ParamSet > 64 bytes");
-const _: () = assert!(fits_one_frame::<ParamAck>(), "ParamAck > 64 bytes");
-const _: () = assert!(fits_one_frame::<ParamGet>(), "ParamGet > 64 bytes");
-const _: () = assert!(fits_one_frame::<Heartbeat>(), "Heartbeat > 64 bytes");
-
-/// Largest postcard body of a kind (its `POSTCARD_MAX_SIZE`).
-pub const fn max_body_len(kind: MessageKind) -> usize {
-    match kind {
-        MessageKind::Actuator => ActuatorFrame::POSTCARD_MAX_SIZE,
-        MessageKind::Sensor => SensorFrame::POSTCARD_MAX_SIZE,
-        MessageKind::ModeRequest => ModeRequest::POSTCARD_MAX_SIZE,
-        MessageKind::ManualCommand => ManualCommand::POSTCARD_MAX_SIZE,
-        MessageKind::Setpoint => Setpoint::POSTCARD_MAX_SIZE,
-        MessageKind::Status => Status::POSTCARD_MAX_SIZE,
-        MessageKind::ParamSet => ParamSet::POSTCARD_MAX_SIZE,
-        MessageKind::ParamAck => ParamAck::POSTCARD_MAX_SIZE,
-        MessageKind::ParamGet => ParamGet::POSTCARD_MAX_SIZE,
-        MessageKind::Heartbeat => Heartbeat::POSTCARD_MAX_SIZE,
-    }
-}
-
-/// Largest frame of a kind: header + largest body, rounded up to a CAN FD size.
-pub fn max_frame_len(kind: MessageKind) -> usize {
-    dlc::round_up(HEADER_LEN + max_body_len(kind)).unwrap_or(MAX_FRAME_LEN)
-}
-
 /// Encodes `message` with sequence counter `counter` into one protected, padded frame.
 ///
 /// # Errors
@@ -196,10 +148,10 @@ pub fn encode(message: &Message, counter: u8) -> Result<Frame, EncodeError> {
         Message::ParamGet(m) => write_body(m, body),
         Message::Heartbeat(m) => write_body(m, body),
     }?;
-    let len = HEADER_LEN
-        .checked_add(body_len)
-        .and_then(dlc::round_up)
-        .ok_or(EncodeError::TooLong)?;
+    let len = frame_len(message.kind());
+    if HEADER_LEN.saturating_add(body_len) > len {
+        return Err(EncodeError::TooLong);
+    }
     let frame = buffer.get_mut(..len).ok_or(EncodeError::TooLong)?;
     e2e::protect(stream.data_id(), counter, frame).map_err(|_| EncodeError::TooLong)?;
     Frame::new(stream.can_id(), frame).ok_or(EncodeError::TooLong)
@@ -212,34 +164,26 @@ pub fn encode(message: &Message, counter: u8) -> Result<Frame, EncodeError> {
 /// The first check that failed, as a [`DecodeError`].
 pub fn decode(id: u16, bytes: &[u8]) -> Result<Decoded, DecodeError> {
     let stream = Stream::from_can_id(id).ok_or(DecodeError::UnknownId(id))?;
+    if bytes.len() != frame_len(stream.kind) {
+        return Err(DecodeError::BadLength);
+    }
     let counter = e2e::check(stream.data_id(), bytes).map_err(|error| match error {
         E2eError::Crc => DecodeError::Crc,
         _ => DecodeError::BadLength,
     })?;
     let after_header = bytes.get(HEADER_LEN..).ok_or(DecodeError::BadLength)?;
-    let (message, body_len) = match stream.kind {
-        MessageKind::Actuator => read_body(after_header).map(|(m, n)| (Message::Actuator(m), n)),
-        MessageKind::Sensor => read_body(after_header).map(|(m, n)| (Message::Sensor(m), n)),
-        MessageKind::ModeRequest => {
-            read_body(after_header).map(|(m, n)| (Message::ModeRequest(m), n))
-        }
-        MessageKind::ManualCommand => {
-            read_body(after_header).map(|(m, n)| (Message::ManualCommand(m), n))
-        }
-        MessageKind::Setpoint => read_body(after_header).map(|(m, n)| (Message::Setpoint(m), n)),
-        MessageKind::Status => read_body(after_header).map(|(m, n)| (Message::Status(m), n)),
-        MessageKind::ParamSet => read_body(after_header).map(|(m, n)| (Message::ParamSet(m), n)),
-        MessageKind::ParamAck => read_body(after_header).map(|(m, n)| (Message::ParamAck(m), n)),
-        MessageKind::ParamGet => read_body(after_header).map(|(m, n)| (Message::ParamGet(m), n)),
-        MessageKind::Heartbeat => read_body(after_header).map(|(m, n)| (Message::Heartbeat(m), n)),
+    let message = match stream.kind {
+        MessageKind::Actuator => read_body(after_header).map(Message::Actuator),
+        MessageKind::Sensor => read_body(after_header).map(Message::Sensor),
+        MessageKind::ModeRequest => read_body(after_header).map(Message::ModeRequest),
+        MessageKind::ManualCommand => read_body(after_header).map(Message::ManualCommand),
+        MessageKind::Setpoint => read_body(after_header).map(Message::Setpoint),
+        MessageKind::Status => read_body(after_header).map(Message::Status),
+        MessageKind::ParamSet => read_body(after_header).map(Message::ParamSet),
+        MessageKind::ParamAck => read_body(after_header).map(Message::ParamAck),
+        MessageKind::ParamGet => read_body(after_header).map(Message::ParamGet),
+        MessageKind::Heartbeat => read_body(after_header).map(Message::Heartbeat),
     }?;
-    let expected_len = HEADER_LEN
-        .checked_add(body_len)
-        .and_then(dlc::round_up)
-        .ok_or(DecodeError::BadLength)?;
-    if bytes.len() != expected_len {
-        return Err(DecodeError::BadLength);
-    }
     if let Message::Heartbeat(heartbeat) = message
         && Some(heartbeat.node) != stream.node
     {
@@ -259,8 +203,8 @@ fn write_body<T: Serialize>(value: &T, out: &mut [u8]) -> Result<usize, EncodeEr
 }
 
 /// Parses a `T` from the start of `bytes`, requires the rest to be zero padding and the
-/// body to be canonical; returns the value and the body length.
-fn read_body<T: Serialize + DeserializeOwned>(bytes: &[u8]) -> Result<(T, usize), DecodeError> {
+/// body to be canonical.
+fn read_body<T: Serialize + DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeError> {
     let (value, rest) = postcard::take_from_bytes::<T>(bytes)
         .map_err(|error| DecodeError::Body(body_error(&error)))?;
     if rest.iter().any(|&byte| byte != 0) {
@@ -276,7 +220,7 @@ fn read_body<T: Serialize + DeserializeOwned>(bytes: &[u8]) -> Result<(T, usize)
     if bytes.get(..body_len) != Some(&*canonical) {
         return Err(DecodeError::NonCanonical);
     }
-    Ok((value, body_len))
+    Ok(value)
 }
 
 fn body_error(error: &postcard::Error) -> BodyError {
@@ -356,13 +300,5 @@ mod tests {
             assert_eq!(body_error(&value), BodyError::BadValue, "{value:?}");
         }
         assert_eq!(body_error(&Error::DeserializeBadUtf8), BodyError::Malformed);
-    }
-
-    #[test]
-    fn the_frame_size_check_refuses_a_body_beyond_64_bytes() {
-        // Header (3) + body: 61 bytes of body fit, 62 do not.
-        assert!(fits_one_frame::<[u8; 61]>());
-        assert!(!fits_one_frame::<[u8; 62]>());
-        assert_eq!(MAX_BODY_LEN, 61);
     }
 }

@@ -10,12 +10,11 @@
 //! ```
 //!
 //! The CRC is computed, as in Profile 5, over the frame after the CRC field (counter, body
-//! and padding), then the 16-bit data ID of the stream (low byte, high byte). Because postcard
-//! bodies vary in length and CAN FD rounds the frame up, we also feed the frame length as a
-//! 16-bit value (low byte, high byte) into the CRC: a frame cut short or extended by a wrong
-//! DLC fails the check even when the lost or added bytes were zero padding. The body length
-//! itself is not sent: postcard is self-delimiting for a known message type, and the decoder
-//! insists that the frame has exactly the smallest CAN FD size that holds header + body.
+//! and padding), then the 16-bit data ID of the stream (low byte, high byte). Because CAN FD
+//! rounds the frame up and a wrong DLC may cut or add only zero padding, we also feed the
+//! frame length as a 16-bit value (low byte, high byte) into the CRC. The body length itself
+//! is not sent: each message kind has one frame length (`crate::layout::frame_len`), which
+//! the decoder checks before the CRC.
 //!
 //! CRC variant: CRC-16/CCITT-FALSE (RevEng catalogue name CRC-16/IBM-3740, also listed as
 //! CRC-16/AUTOSAR; AUTOSAR's `Crc_CalculateCRC16`): width 16, poly 0x1021, init 0xFFFF,

@@ -14,6 +14,7 @@
 pub mod codec;
 pub mod e2e;
 pub mod id;
+pub mod layout;
 pub mod message;
 pub mod monitor;
 pub mod receiver;

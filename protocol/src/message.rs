@@ -21,6 +21,7 @@ pub const SURFACES: usize = 5;
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SensorFrame {
     /// Control tick this sample belongs to (the actuator frame echoes it).
+    #[serde(with = "postcard::fixint::le")]
     pub tick: u32,
     /// φ \[rad\], positive starboard down.
     pub roll: f32,
@@ -63,6 +64,7 @@ pub struct VirtualAxes {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ActuatorFrame {
     /// Tick of the sensor frame this command answers.
+    #[serde(with = "postcard::fixint::le")]
     pub tick: u32,
     /// Commanded surface angles \[rad\] (order of [`SURFACES`]).
     pub surfaces: [f32; SURFACES],
@@ -122,10 +124,10 @@ impl Default for ManualDemand {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, MaxSize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ManualCommand {
+    /// Propeller speed \[rpm\] (first, so that it has one offset whatever the demand).
+    pub rpm: f32,
     /// The surfaces: per surface, or in the virtual axes.
     pub demand: ManualDemand,
-    /// Propeller speed \[rpm\].
-    pub rpm: f32,
 }
 
 /// Operator to autopilot: write one parameter. Keys are the firmware's to define (the
@@ -134,6 +136,7 @@ pub struct ManualCommand {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ParamSet {
     /// Parameter key.
+    #[serde(with = "postcard::fixint::le")]
     pub key: u16,
     /// New value, in the parameter's SI unit.
     pub value: f32,
@@ -145,6 +148,7 @@ pub struct ParamSet {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ParamGet {
     /// Parameter key.
+    #[serde(with = "postcard::fixint::le")]
     pub key: u16,
 }
 
@@ -174,6 +178,7 @@ pub enum ParamStatus {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ParamAck {
     /// Key of the request.
+    #[serde(with = "postcard::fixint::le")]
     pub key: u16,
     /// What happened.
     pub status: ParamStatus,
@@ -204,16 +209,22 @@ pub enum Mode {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct LinkCounters {
     /// Frames of known streams that failed the E2E or decode checks (ERROR).
+    #[serde(with = "postcard::fixint::le")]
     pub errors: u32,
     /// Frames whose counter jumped too far or went backwards (WRONG SEQUENCE).
+    #[serde(with = "postcard::fixint::le")]
     pub wrong_sequence: u32,
     /// Frames whose counter repeated the last one (REPEATED).
+    #[serde(with = "postcard::fixint::le")]
     pub repeated: u32,
     /// Frames missing between accepted ones (sum of counter gaps, OK SOME LOST).
+    #[serde(with = "postcard::fixint::le")]
     pub lost: u32,
     /// Times a stream went from fresh to NO DATA (timeout).
+    #[serde(with = "postcard::fixint::le")]
     pub timeouts: u32,
     /// Frames ignored: CAN ID not in the table, or a heartbeat of a node nobody watches.
+    #[serde(with = "postcard::fixint::le")]
     pub ignored: u32,
 }
 
@@ -222,14 +233,18 @@ pub struct LinkCounters {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Status {
     /// Control tick of this report.
+    #[serde(with = "postcard::fixint::le")]
     pub tick: u32,
     /// Current mode.
     pub mode: Mode,
     /// Latched fault bits (`auv_core::fault::FaultFlags`).
+    #[serde(with = "postcard::fixint::le")]
     pub faults: u16,
     /// Control steps that overran their period, since start.
+    #[serde(with = "postcard::fixint::le")]
     pub overruns: u32,
     /// Duration of the last control step \[µs\].
+    #[serde(with = "postcard::fixint::le")]
     pub step_time_us: u32,
     /// E2E counters of the autopilot's receiver.
     pub link: LinkCounters,
@@ -261,7 +276,7 @@ pub struct ProtocolVersion {
 }
 
 /// The version this crate implements.
-pub const PROTOCOL_VERSION: ProtocolVersion = ProtocolVersion { major: 2, minor: 1 };
+pub const PROTOCOL_VERSION: ProtocolVersion = ProtocolVersion { major: 3, minor: 0 };
 
 /// Every node, periodically (≥ 1 Hz): I am alive, in this state, speaking this version.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, MaxSize)]
@@ -274,6 +289,7 @@ pub struct Heartbeat {
     /// Producer's protocol version.
     pub version: ProtocolVersion,
     /// Time since the producer started \[ms\] (wraps after 49.7 days).
+    #[serde(with = "postcard::fixint::le")]
     pub uptime_ms: u32,
 }
 

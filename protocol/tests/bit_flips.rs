@@ -107,11 +107,11 @@ fn every_triple_bit_flip_of_frames_up_to_32_bytes_fails_in_the_decoder() {
             patterns += assert_every_triple_rejected_by_the_decoder(&frame);
         }
     }
-    // Every kind but the sensor frame (60-64 bytes) and the actuator frame (48) has a frame
-    // of at most 32 bytes (the status frame with typical values is 16); the release-mode
-    // exhaustive test below covers those two.
-    assert_eq!(kinds.len(), 8);
-    assert!(patterns > 3_500_000, "{patterns}");
+    // Every kind but the sensor frame (64 bytes), the actuator and the status frames (48)
+    // has a frame of at most 32 bytes; the release-mode exhaustive test below covers those
+    // three.
+    assert_eq!(kinds.len(), 7);
+    assert!(patterns > 3_000_000, "{patterns}");
 }
 
 #[test]

@@ -4,26 +4,35 @@
 
 mod common;
 
-use protocol::codec::max_frame_len;
 use protocol::e2e::{self, HEADER_LEN};
+use protocol::layout::frame_len as max_frame_len;
 use protocol::{
     BodyError, DecodeError, Message, MessageKind, ModeRequest, NodeId, Stream, decode, encode,
 };
 
 #[test]
-fn a_frame_under_another_known_id_fails_the_crc() {
-    // Same length, different data ID: the CRC binds the body to its stream.
-    let setpoint = encode(&common::typical(MessageKind::Setpoint), 3).unwrap();
-    assert_eq!(setpoint.len(), 16);
-    for other in [
-        0x010u16, 0x020, 0x030, 0x031, 0x040, 0x050, 0x051, 0x700, 0x702,
-    ] {
-        assert_eq!(
-            decode(other, setpoint.payload()),
-            Err(DecodeError::Crc),
-            "id {other:#x}"
-        );
+fn a_frame_under_another_known_id_fails_the_crc_or_the_length() {
+    // Same length, different data ID: the CRC binds the body to its stream; a kind of
+    // another length is refused before the CRC is computed.
+    for kind in MessageKind::ALL {
+        let frame = encode(&common::typical(kind), 3).unwrap();
+        for other in MessageKind::ALL.into_iter().filter(|&other| other != kind) {
+            let id = Stream::of(other).can_id();
+            let expected = if max_frame_len(other) == frame.len() {
+                DecodeError::Crc
+            } else {
+                DecodeError::BadLength
+            };
+            assert_eq!(
+                decode(id, frame.payload()),
+                Err(expected),
+                "{kind:?} as {other:?}"
+            );
+        }
     }
+    // The same for another node's heartbeat (12 bytes, like both parameter messages).
+    let heartbeat = encode(&common::typical(MessageKind::Heartbeat), 3).unwrap();
+    assert_eq!(decode(0x702, heartbeat.payload()), Err(DecodeError::Crc));
 }
 
 #[test]
@@ -67,59 +76,73 @@ fn lengths_that_are_not_fd_sizes_or_shorter_than_the_header_are_bad() {
 }
 
 #[test]
-fn truncated_or_extended_frames_fail_the_crc() {
+fn truncated_or_extended_frames_are_a_bad_length() {
     // A DLC error on the bus: the receiver sees a different FD size of the same bytes.
     let frame = encode(&common::typical(MessageKind::Setpoint), 0).unwrap(); // 16 bytes
     assert_eq!(
         decode(frame.id(), &frame.payload()[..12]),
-        Err(DecodeError::Crc)
+        Err(DecodeError::BadLength)
     );
     let mut longer = frame.payload().to_vec();
     longer.resize(20, 0);
-    assert_eq!(decode(frame.id(), &longer), Err(DecodeError::Crc));
+    assert_eq!(decode(frame.id(), &longer), Err(DecodeError::BadLength));
 }
 
-/// Body length of `common::typical(kind)`, by hand (postcard: varints, f32 = 4 bytes).
+/// Largest body of a kind, by hand (fixed-size integers, f32 = 4 bytes, enum index 1 byte).
+fn largest_body_len(kind: MessageKind) -> usize {
+    match kind {
+        MessageKind::Actuator => 4 + 5 * 4 + 4 + 3 * 4, // tick, surfaces, rpm, achieved = 40
+        MessageKind::Sensor => 4 + 8 * 4 + 5 * 4 + 4,   // tick, 8 states, surfaces, rpm = 60
+        MessageKind::ModeRequest => 1,                  // variant index
+        MessageKind::ManualCommand => 4 + 1 + 5 * 4,    // rpm, variant Surfaces, 5 angles = 25
+        MessageKind::Setpoint => 3 * 4,                 // 12
+        MessageKind::Status => 4 + 1 + 2 + 4 + 4 + 6 * 4, // tick, mode, faults, 2 + 6 counts = 39
+        MessageKind::ParamSet => 2 + 4,                 // key, value = 6
+        MessageKind::ParamAck => 2 + 1 + 4,             // key, status, value = 7
+        MessageKind::ParamGet => 2,                     // key
+        MessageKind::Heartbeat => 1 + 1 + 2 + 4,        // node, state, version, uptime = 8
+    }
+}
+
+/// Body length of `common::typical(kind)`: the largest, but for the manual command's axes.
 fn typical_body_len(kind: MessageKind) -> usize {
     match kind {
-        MessageKind::Actuator => 1 + 5 * 4 + 4 + 3 * 4, // tick 7, surfaces, rpm, achieved = 37
-        MessageKind::Sensor => 1 + 8 * 4 + 5 * 4 + 4,   // tick 7, 8 states, surfaces, rpm = 57
-        MessageKind::ModeRequest => 1,                  // variant index
-        MessageKind::ManualCommand => 1 + 3 * 4 + 4,    // variant Axes, 3 axes, rpm = 17
-        MessageKind::Setpoint => 3 * 4,                 // 12
-        MessageKind::Status => 1 + 1 + 1 + 1 + 2 + 6,   // tick 9, mode, 0, 0, 180, six zeros = 12
-        MessageKind::ParamSet => 1 + 4,                 // key 3, value = 5
-        MessageKind::ParamAck => 1 + 1 + 4,             // key 3, status, value = 6
-        MessageKind::ParamGet => 1,                     // key 3
-        MessageKind::Heartbeat => 1 + 1 + 2 + 2,        // node, state, version, uptime 1000 = 6
+        MessageKind::ManualCommand => 4 + 1 + 3 * 4, // rpm, variant Axes, 3 axes = 17
+        other => largest_body_len(other),
     }
 }
 
 #[test]
-fn typical_frames_have_the_hand_computed_length() {
+fn every_frame_of_a_kind_has_the_hand_computed_length() {
     for kind in MessageKind::ALL {
-        let frame = encode(&common::typical(kind), 0).unwrap();
-        let expected = protocol::dlc::round_up(HEADER_LEN + typical_body_len(kind)).unwrap();
-        assert_eq!(frame.len(), expected, "{kind:?}");
+        let expected = protocol::dlc::round_up(HEADER_LEN + largest_body_len(kind)).unwrap();
+        assert_eq!(max_frame_len(kind), expected, "{kind:?}");
+        for message in [common::typical(kind), common::largest(kind)] {
+            assert_eq!(encode(&message, 0).unwrap().len(), expected, "{kind:?}");
+        }
     }
 }
 
 #[test]
-fn a_resealed_frame_longer_than_needed_is_a_bad_length() {
-    // Valid CRC, zero padding, but the next FD size up: only the smallest size is valid.
+fn a_resealed_frame_of_another_fd_size_is_a_bad_length() {
+    // Valid CRC, zero padding, but the next FD size up or down: only the kind's size is valid.
     for kind in MessageKind::ALL {
         let frame = encode(&common::typical(kind), 4).unwrap();
-        let Some(bigger) = protocol::dlc::round_up(frame.len() + 1) else {
-            continue; // already 64 bytes (Sensor)
-        };
-        let mut bytes = frame.payload().to_vec();
-        bytes.resize(bigger, 0);
-        common::reseal(frame.id(), 4, &mut bytes);
-        assert_eq!(
-            decode(frame.id(), &bytes),
-            Err(DecodeError::BadLength),
-            "{kind:?}"
-        );
+        let bigger = protocol::dlc::round_up(frame.len() + 1);
+        let smaller = protocol::dlc::FD_LENGTHS
+            .iter()
+            .map(|&len| usize::from(len))
+            .rfind(|&len| len < frame.len() && len >= HEADER_LEN);
+        for len in [bigger, smaller].into_iter().flatten() {
+            let mut bytes = frame.payload().to_vec();
+            bytes.resize(len, 0);
+            common::reseal(frame.id(), 4, &mut bytes);
+            assert_eq!(
+                decode(frame.id(), &bytes),
+                Err(DecodeError::BadLength),
+                "{kind:?} in {len} bytes"
+            );
+        }
     }
 }
 
@@ -141,18 +164,17 @@ fn a_resealed_frame_with_non_zero_padding_is_bad_padding() {
             tested += 1;
         }
     }
-    // Padding bytes, in MessageKind order: 8 + 4 + 0 + 0 + 1 + 1 + 0 + 3 + 3 = 20.
-    assert_eq!(tested, 20);
+    // Padding bytes, in MessageKind order: 5 + 1 + 0 + 12 + 1 + 6 + 3 + 2 + 0 + 1 = 31.
+    assert_eq!(tested, 31);
 }
 
 #[test]
 fn a_resealed_frame_cut_inside_the_body_is_truncated() {
-    // Largest sensor body is 61 bytes: a 48-byte frame holds only 45 of them.
-    let frame = encode(&common::largest(MessageKind::Sensor), 0).unwrap();
-    let mut bytes = frame.payload()[..48].to_vec();
-    common::reseal(frame.id(), 0, &mut bytes);
+    // A mode request's variant index 0x80 says "a varint byte follows", past the frame.
+    let mut bytes = vec![0, 0, 0, 0x80];
+    common::reseal(0x030, 0, &mut bytes);
     assert_eq!(
-        decode(frame.id(), &bytes),
+        decode(0x030, &bytes),
         Err(DecodeError::Body(BodyError::Truncated))
     );
 }
@@ -175,13 +197,14 @@ fn a_resealed_unknown_enum_variant_is_a_bad_value() {
 }
 
 #[test]
-fn a_resealed_over_long_varint_is_non_canonical() {
-    // ParamSet {key: 3, value}: key as the 2-byte varint [0x83, 0x00] instead of [0x03].
-    let frame = encode(&common::typical(MessageKind::ParamSet), 0).unwrap();
-    let body = &frame.payload()[HEADER_LEN..HEADER_LEN + 5]; // key (1) + f32 (4)
-    assert_eq!(body[0], 0x03);
-    let mut bytes = vec![0, 0, 0, 0x83, 0x00];
-    bytes.extend_from_slice(&body[1..]);
+fn a_resealed_over_long_enum_index_is_non_canonical() {
+    // ParamAck {key: 3, Accepted, value}: status as the 2-byte varint [0x80, 0x00] instead of
+    // [0x00]; the value after it still fits the 12-byte frame.
+    let frame = encode(&common::typical(MessageKind::ParamAck), 0).unwrap();
+    let body = &frame.payload()[HEADER_LEN..HEADER_LEN + 7]; // key (2), status (1), f32 (4)
+    assert_eq!(body[..3], [0x03, 0x00, 0x00]);
+    let mut bytes = vec![0, 0, 0, 0x03, 0x00, 0x80, 0x00];
+    bytes.extend_from_slice(&body[3..]);
     bytes.resize(12, 0);
     common::reseal(frame.id(), 0, &mut bytes);
     assert_eq!(decode(frame.id(), &bytes), Err(DecodeError::NonCanonical));
@@ -205,7 +228,7 @@ fn a_resealed_heartbeat_with_node_above_127_is_a_bad_value() {
     let frame = encode(&Message::Heartbeat(heartbeat), 0).unwrap();
     let mut bytes = frame.payload().to_vec();
     assert_eq!(bytes[HEADER_LEN], NodeId::AUTOPILOT.get());
-    bytes[HEADER_LEN] = 0x80 | 0x01; // varint-looking, and above 127 as a u8
+    bytes[HEADER_LEN] = 0x80 | 0x01; // above 127
     common::reseal(frame.id(), 0, &mut bytes);
     assert!(matches!(
         decode(frame.id(), &bytes),

@@ -2,7 +2,7 @@
 
 mod common;
 
-use protocol::codec::max_frame_len;
+use protocol::layout::frame_len as max_frame_len;
 use protocol::{
     Decoded, Message, MessageKind, Mode, ModeRequest, NodeId, NodeState, ParamAck, ParamGet,
     ParamStatus, SensorFrame, Setpoint, Status, Stream, decode, encode,
@@ -27,17 +27,19 @@ fn every_message_round_trips_with_its_counter_and_stream() {
 }
 
 #[test]
-fn frames_use_the_table_id_and_the_smallest_fd_size() {
+fn frames_use_the_table_id_and_their_kinds_one_length() {
     for kind in MessageKind::ALL {
         let frame = encode(&common::largest(kind), 0).unwrap();
         assert_eq!(frame.len(), max_frame_len(kind), "{kind:?}");
+        let typical = encode(&common::typical(kind), 0).unwrap();
+        assert_eq!(typical.len(), max_frame_len(kind), "{kind:?}");
         let expected_id = match kind {
             MessageKind::Heartbeat => 0x700 + 127,
             other => other.base_id(),
         };
         assert_eq!(frame.id(), expected_id, "{kind:?}");
     }
-    // The sensor frame at its largest fills a 64-byte frame exactly: 3 header + 61 body.
+    // The sensor frame: 3 header + 60 body + 1 byte of padding.
     let sensor = encode(&common::largest(MessageKind::Sensor), 0).unwrap();
     assert_eq!(sensor.len(), 64);
 }
@@ -74,11 +76,11 @@ fn golden_frames_match_an_independent_implementation() {
     ];
     assert_eq!(frame.payload(), &expected);
 
-    // ParamGet {key: 201}, counter 3, CAN 0x052: key as the varint [C9 01], 5 bytes (the
-    // peers' e2e.py `protect(0x052, 3, varint(201))`).
+    // ParamGet {key: 201}, counter 3, CAN 0x052: key as the fixed-size u16 [C9 00], 5 bytes
+    // (the peers' e2e.py `protect(0x052, 3, struct.pack("<H", 201))`).
     let frame = encode(&Message::ParamGet(ParamGet { key: 201 }), 3).unwrap();
     assert_eq!(frame.id(), 0x052);
-    assert_eq!(frame.payload(), &[0xf5, 0xaf, 0x03, 0xc9, 0x01]);
+    assert_eq!(frame.payload(), &[0xa4, 0x05, 0x03, 0xc9, 0x00]);
 }
 
 #[test]

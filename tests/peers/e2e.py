@@ -1,7 +1,8 @@
 """The autopilot bus protocol's E2E check, written from its README, independently of the
 Rust crate: CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over bytes 2.. of the frame, the
 data ID (0xA000 | CAN ID, little-endian) and the frame length (u16, little-endian), stored
-little-endian in bytes 0-1; byte 2 is the 8-bit sequence counter."""
+little-endian in bytes 0-1; byte 2 is the 8-bit sequence counter. Since protocol 3.0 every
+field has a fixed offset (protocol/README.md): the peers read them with struct."""
 
 import struct
 
@@ -53,26 +54,3 @@ def protect(can_id, counter, body):
     crc = crc16(bytes(frame[2:]) + struct.pack("<HH", 0xA000 | can_id, length))
     frame[0], frame[1] = crc & 0xFF, crc >> 8
     return bytes(frame)
-
-
-def varint(value):
-    out = bytearray()
-    while True:
-        byte = value & 0x7F
-        value >>= 7
-        if value:
-            out.append(byte | 0x80)
-        else:
-            out.append(byte)
-            return bytes(out)
-
-
-def read_varint(data, at):
-    value, shift = 0, 0
-    while True:
-        byte = data[at]
-        value |= (byte & 0x7F) << shift
-        at += 1
-        if not byte & 0x80:
-            return value, at
-        shift += 7

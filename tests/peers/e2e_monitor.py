@@ -10,6 +10,7 @@ actuator frames, whether the echoed tick ever went backwards."""
 import json
 import os
 import socket
+import struct
 import sys
 
 import can
@@ -65,7 +66,7 @@ def check(frames):
             s[key] += 1
         s["last"] = counter
         if name == "ActuatorFrame":
-            tick, _ = e2e.read_varint(data, 3)
+            (tick,) = struct.unpack_from("<I", data, 3)  # ActuatorFrame.tick, u32 at byte 3
             if s["last_tick"] is not None and tick < s["last_tick"]:
                 s["tick_backwards"] += 1
             s["last_tick"] = tick

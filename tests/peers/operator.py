@@ -23,7 +23,7 @@ MODES = ["idle", "manual", "autopilot", "surface", "reset"]
 
 
 def param(bus, key, value):
-    body = e2e.varint(key) + struct.pack("<f", value)
+    body = struct.pack("<Hf", key, value)  # ParamSet: key u16, value f32
     bus.send(can.Message(arbitration_id=PARAM_SET, is_extended_id=False, is_fd=True,
                          data=e2e.protect(PARAM_SET, 0, body)))
     return print_ack(bus)
@@ -31,7 +31,7 @@ def param(bus, key, value):
 
 def get(bus, key):
     bus.send(can.Message(arbitration_id=PARAM_GET, is_extended_id=False, is_fd=True,
-                         data=e2e.protect(PARAM_GET, 0, e2e.varint(key))))
+                         data=e2e.protect(PARAM_GET, 0, struct.pack("<H", key))))
     return print_ack(bus)
 
 
@@ -42,9 +42,8 @@ def print_ack(bus):
         if msg is None or msg.arbitration_id != PARAM_ACK:
             continue
         data = bytes(msg.data)
-        got_key, at = e2e.read_varint(data, 3)
-        status, at = e2e.read_varint(data, at)
-        (got_value,) = struct.unpack("<f", data[at:at + 4])
+        # ParamAck: key u16 at byte 3, status u8 at 5, value f32 at 6.
+        got_key, status, got_value = struct.unpack_from("<HBf", data, 3)
         print(json.dumps({"crc_ok": e2e.check(PARAM_ACK, data), "key": got_key,
                           "status": status, "value": str(got_value), "len": len(data)}))
         return 0
@@ -53,7 +52,7 @@ def print_ack(bus):
 
 
 def mode(bus, name):
-    body = e2e.varint(MODES.index(name))
+    body = bytes([MODES.index(name)])  # ModeRequest: the variant index, one byte
     bus.send(can.Message(arbitration_id=MODE_REQUEST, is_extended_id=False, is_fd=True,
                          data=e2e.protect(MODE_REQUEST, 0, body)))
     return 0

@@ -80,8 +80,8 @@ fn rust_decodes_the_frames_python_protects() {
     let answer = python_says(
         &python,
         "import struct\n\
-         print(e2e.protect(0x050, 0, e2e.varint(7) + struct.pack('<f', 1.5)).hex())\n\
-         print(e2e.protect(0x030, 0, e2e.varint(2)).hex())",
+         print(e2e.protect(0x050, 0, struct.pack('<Hf', 7, 1.5)).hex())\n\
+         print(e2e.protect(0x030, 0, bytes([2])).hex())",
     );
     let mut lines = answer.lines();
     let param = decode_hex(lines.next().unwrap());
@@ -90,8 +90,8 @@ fn rust_decodes_the_frames_python_protects() {
         decoded.message,
         Message::ParamSet(ParamSet { key: 7, value: 1.5 })
     );
-    // 3-byte header + 1-byte key + 4-byte value = 8 bytes, already a CAN FD size.
-    assert_eq!(param.len(), 8);
+    // 3-byte header + 2-byte key + 4-byte value = 9 bytes, padded to 12.
+    assert_eq!(param.len(), 12);
     let mode = decode_hex(lines.next().unwrap());
     let decoded = protocol::decode(protocol::id::MODE_REQUEST_ID, &mode).unwrap();
     assert_eq!(
