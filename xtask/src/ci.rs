@@ -12,7 +12,7 @@ use xshell::cmd;
 
 use crate::process;
 use crate::repo::Repo;
-use crate::{board, hil, layers, mcu, mcu_loop, mutants, setup};
+use crate::{board, dbc, hil, layers, mcu, mcu_loop, mutants, setup};
 
 /// One stage: a name and what it runs.
 struct Stage {
@@ -34,8 +34,8 @@ const STAGES: &[Stage] = &[
     },
     Stage {
         name: "layers",
-        what: "crate dependency rules (auv-core and auv-bus never reach protocol)",
-        run: layers::check,
+        what: "crate dependency rules (auv-core and auv-bus never reach protocol); protocol/auv.dbc up to date",
+        run: |repo| layers::check(repo).and_then(|()| dbc::run(repo, true)),
     },
     Stage {
         name: "clippy",

@@ -9,6 +9,8 @@
 //!                        rustdoc -D warnings, thumbv7em core build, MCU image under QEMU (host/MCU digest), board image
 //!                        budgets, HIL suite over vcan
 //! layers                 the crates' dependency rules (auv-core never reaches protocol)
+//! dbc [--check]          write protocol/auv.dbc from the protocol's definitions / fail if
+//!                        the committed one is stale
 //! mcu build|run|size|core
 //!                        MCU images: build; run the trace under QEMU and compare the digest
 //!                        with the host; text/data/bss against budgets; the core libs for thumbv7em
@@ -37,6 +39,7 @@
 
 mod board;
 mod ci;
+mod dbc;
 mod expected;
 mod guest;
 mod hil;
@@ -65,6 +68,7 @@ usage: cargo xtask <command>
   setup                      install what the tests need (idempotent)
   ci                         the test command (README, .ci/run)
   layers                     the crates' dependency rules (the core never reaches protocol)
+  dbc [--check]              write protocol/auv.dbc (the bus for CAN tools) / fail if it is stale
   mcu build|run|size|core    MCU images: build / trace under QEMU + digest check / sizes / core libs
   mcu loop                   the node image flies every scenario under QEMU (bit-identical)
   mcu bless                  regenerate ci/expected/mcu/ from `mcu run` and `mcu loop`
@@ -103,6 +107,8 @@ fn run() -> Result<ExitCode> {
         ["setup"] => setup::run(&repo).map(|_| ExitCode::SUCCESS),
         ["ci"] => ci::run(&repo),
         ["layers"] => layers::check(&repo).map(|()| ExitCode::SUCCESS),
+        ["dbc"] => dbc::run(&repo, false).map(|()| ExitCode::SUCCESS),
+        ["dbc", "--check"] => dbc::run(&repo, true).map(|()| ExitCode::SUCCESS),
         ["mcu", "build"] => mcu::build(&repo).map(|_| ExitCode::SUCCESS),
         ["mcu", "run"] => mcu::run_and_compare(&repo, false).map(|_| ExitCode::SUCCESS),
         ["mcu", "loop"] => mcu_loop::run(&repo, false).map(|_| ExitCode::SUCCESS),
