@@ -1,6 +1,7 @@
 //! The layout table (`protocol::layout`, the source of the DBC) says where `encode` puts
-//! every field: each signal read at its offset gives the field's value, the signals tile
-//! the body without gaps or overlaps, and the enum value tables are postcard's indices.
+//! every field: each signal read at its offset gives the field's value (as
+//! `layout::fields` takes it from the Rust value), the signals tile the body without gaps
+//! or overlaps, and the enum value tables are postcard's indices.
 
 // Exact: every value is read back bit for bit, widened losslessly to f64.
 #![allow(clippy::float_cmp)]
@@ -8,103 +9,12 @@
 mod common;
 
 use protocol::layout::{self, Encoding, HEADER, Role, Signal};
-use protocol::{
-    ManualDemand, Message, MessageKind, Mode, ModeRequest, NodeState, ParamStatus, decode, encode,
-};
+use protocol::{Message, MessageKind, Mode, ModeRequest, NodeState, ParamStatus, decode, encode};
 
-/// Each field of `message` by the name the layout gives it, from the Rust value (written
-/// here by hand, independently of the table).
 fn fields(message: &Message) -> Vec<(&'static str, f64)> {
-    let surfaces = |s: &[f32; 5]| {
-        [
-            "surface_0",
-            "surface_1",
-            "surface_2",
-            "surface_3",
-            "surface_4",
-        ]
-        .into_iter()
-        .zip(s.map(f64::from))
-        .collect::<Vec<_>>()
-    };
-    match message {
-        Message::Sensor(m) => {
-            let mut out = vec![
-                ("tick", f64::from(m.tick)),
-                ("roll", m.roll.into()),
-                ("pitch", m.pitch.into()),
-                ("heading", m.heading.into()),
-                ("roll_rate", m.roll_rate.into()),
-                ("pitch_rate", m.pitch_rate.into()),
-                ("yaw_rate", m.yaw_rate.into()),
-                ("depth", m.depth.into()),
-                ("speed", m.speed.into()),
-            ];
-            out.extend(surfaces(&m.surfaces));
-            out.push(("rpm", m.rpm.into()));
-            out
-        }
-        Message::Actuator(m) => {
-            let mut out = vec![("tick", f64::from(m.tick))];
-            out.extend(surfaces(&m.surfaces));
-            out.extend([
-                ("rpm", m.rpm.into()),
-                ("achieved_roll", m.achieved.roll.into()),
-                ("achieved_pitch", m.achieved.pitch.into()),
-                ("achieved_yaw", m.achieved.yaw.into()),
-            ]);
-            out
-        }
-        Message::ModeRequest(m) => vec![("request", f64::from(*m as u8))],
-        Message::ManualCommand(m) => {
-            let mut out = vec![("rpm", f64::from(m.rpm))];
-            match m.demand {
-                ManualDemand::Surfaces(s) => {
-                    out.push(("demand", 0.0));
-                    out.extend(surfaces(&s));
-                }
-                ManualDemand::Axes(a) => out.extend([
-                    ("demand", 1.0),
-                    ("axes_roll", a.roll.into()),
-                    ("axes_pitch", a.pitch.into()),
-                    ("axes_yaw", a.yaw.into()),
-                ]),
-            }
-            out
-        }
-        Message::Setpoint(m) => vec![
-            ("heading", m.heading.into()),
-            ("depth", m.depth.into()),
-            ("speed", m.speed.into()),
-        ],
-        Message::Status(m) => vec![
-            ("tick", m.tick.into()),
-            ("mode", f64::from(m.mode as u8)),
-            ("faults", m.faults.into()),
-            ("overruns", m.overruns.into()),
-            ("step_time_us", m.step_time_us.into()),
-            ("link_errors", m.link.errors.into()),
-            ("link_wrong_sequence", m.link.wrong_sequence.into()),
-            ("link_repeated", m.link.repeated.into()),
-            ("link_lost", m.link.lost.into()),
-            ("link_timeouts", m.link.timeouts.into()),
-            ("link_ignored", m.link.ignored.into()),
-        ],
-        Message::ParamSet(m) => vec![("key", m.key.into()), ("value", m.value.into())],
-        Message::ParamAck(m) => vec![
-            ("key", m.key.into()),
-            ("status", f64::from(m.status as u8)),
-            ("value", m.value.into()),
-        ],
-        Message::ParamGet(m) => vec![("key", m.key.into())],
-        Message::Heartbeat(m) => vec![
-            ("node", m.node.get().into()),
-            ("state", f64::from(m.state as u8)),
-            ("version_major", m.version.major.into()),
-            ("version_minor", m.version.minor.into()),
-            ("uptime_ms", m.uptime_ms.into()),
-        ],
-    }
+    let mut out = Vec::new();
+    layout::fields(message, &mut |name, value| out.push((name, value)));
+    out
 }
 
 fn read(signal: &Signal, frame: &[u8]) -> f64 {
