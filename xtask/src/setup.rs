@@ -12,6 +12,7 @@
 //! | qemu-system-arm qemu-system-x86 | the MCU emulator and the VM | apt, bookworm-backports |
 //! | virtme-ng python-can | `vng`; an independent Python bus peer | pip |
 //! | mcap mcap-ros2-support | an independent reader of `host-sim run --log mcap` files | pip |
+//! | cantools | decodes a bus capture with only the DBC (`protocol/auv.dbc`) | pip |
 //! | defmt-print 1.2.0 | decodes the MCU's defmt log | cargo install into target/tools |
 //! | cargo-mutants 27.1.0 | mutation testing of the flight code (`cargo xtask mutants`) | cargo install into target/tools |
 //! | slurm-wlm munge | a single-node Slurm for the campaign job array (the `slurm` stage only: [`ensure_slurm`]) | apt, no recommends |
@@ -51,6 +52,8 @@ const PIP_PACKAGES: &[&str] = &[
     "python-can==4.6.1",
     "mcap==1.6.0",
     "mcap-ros2-support==0.6.0",
+    // Decodes a capture with only the DBC (tests/tests/dbc_capture.rs).
+    "cantools==45.1.0",
 ];
 /// The defmt decoder, built once into `target/tools`.
 const DEFMT_PRINT_VERSION: &str = "1.2.0";
@@ -95,12 +98,13 @@ pub fn run(repo: &Repo) -> Result<Tools> {
     Ok(Tools { vng, python })
 }
 
-/// The Python `setup` installed the pip packages for (python-can, mcap).
+/// The Python `setup` installed the pip packages for (python-can, mcap, cantools).
 ///
 /// # Errors
 /// It is not installed: run `cargo xtask setup`.
 pub fn find_python() -> Result<PathBuf> {
-    python_with_can()?.context("python-can or mcap is not installed: run `cargo xtask setup`")
+    python_with_can()?
+        .context("python-can, mcap or cantools is not installed: run `cargo xtask setup`")
 }
 
 /// Only finds the tools (no installation): for commands other than `setup`/`ci`.
@@ -255,7 +259,7 @@ fn python_with_can() -> Result<Option<PathBuf>> {
     let output = Command::new("python3")
         .args([
             "-c",
-            "import sys, can, virtme_ng, mcap, mcap_ros2; print(sys.executable)",
+            "import sys, can, virtme_ng, mcap, mcap_ros2, cantools; print(sys.executable)",
         ])
         .output()
         .context("run python3 (is Python 3 installed?)")?;
@@ -266,12 +270,12 @@ fn python_with_can() -> Result<Option<PathBuf>> {
 fn ensure_pip_packages() -> Result<PathBuf> {
     if let Some(python) = python_with_can()? {
         println!(
-            "setup: virtme-ng, python-can, mcap present ({})",
+            "setup: virtme-ng, python-can, mcap, cantools present ({})",
             python.display()
         );
         return Ok(python);
     }
-    println!("setup: virtme-ng, python-can or mcap missing: will install with pip");
+    println!("setup: virtme-ng, python-can, mcap or cantools missing: will install with pip");
     let mut options = Vec::new();
     if externally_managed()? {
         // Debian's own python3 refuses pip without this (PEP 668).
@@ -282,8 +286,9 @@ fn ensure_pip_packages() -> Result<PathBuf> {
     }
     let sh = Shell::new()?;
     cmd!(sh, "python3 -m pip install {options...} {PIP_PACKAGES...}").run()?;
-    python_with_can()?
-        .context("python3 still cannot import can/virtme_ng/mcap/mcap_ros2 after pip install")
+    python_with_can()?.context(
+        "python3 still cannot import can/virtme_ng/mcap/mcap_ros2/cantools after pip install",
+    )
 }
 
 /// True when python3 is a distribution interpreter marked EXTERNALLY-MANAGED (PEP 668).
