@@ -9,7 +9,7 @@
 mod common;
 
 use protocol::layout::{self, Encoding, HEADER, Role, Signal};
-use protocol::{Message, MessageKind, Mode, ModeRequest, NodeState, ParamStatus, decode, encode};
+use protocol::{Message, MessageKind, decode, encode};
 
 fn fields(message: &Message) -> Vec<(&'static str, f64)> {
     let mut out = Vec::new();
@@ -127,26 +127,14 @@ fn enum_value_tables_are_the_wire_indices_and_complete() {
                 ..Status::default()
             })
         },
-        &[
-            Mode::Idle,
-            Mode::Manual,
-            Mode::Autopilot,
-            Mode::Failsafe,
-            Mode::Surface,
-        ],
+        &common::MODES,
         MessageKind::Status,
         7,
     );
     check_values(
         &layout::MODE_REQUEST_VALUES,
         Message::ModeRequest,
-        &[
-            ModeRequest::Idle,
-            ModeRequest::Manual,
-            ModeRequest::Autopilot,
-            ModeRequest::Surface,
-            ModeRequest::ResetFaults,
-        ],
+        &common::MODE_REQUESTS,
         MessageKind::ModeRequest,
         3,
     );
@@ -159,15 +147,7 @@ fn enum_value_tables_are_the_wire_indices_and_complete() {
                 value: 0.0,
             })
         },
-        &[
-            ParamStatus::Accepted,
-            ParamStatus::UnknownKey,
-            ParamStatus::OutOfRange,
-            ParamStatus::NotAllowed,
-            ParamStatus::StorageFailed,
-            ParamStatus::Inconsistent,
-            ParamStatus::Read,
-        ],
+        &common::PARAM_STATUSES,
         MessageKind::ParamAck,
         5,
     );
@@ -182,12 +162,7 @@ fn enum_value_tables_are_the_wire_indices_and_complete() {
     check_values(
         &layout::NODE_STATE_VALUES,
         heartbeat,
-        &[
-            NodeState::Initializing,
-            NodeState::Operational,
-            NodeState::Degraded,
-            NodeState::Fault,
-        ],
+        &common::NODE_STATES,
         MessageKind::Heartbeat,
         4,
     );

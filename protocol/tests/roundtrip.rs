@@ -4,8 +4,8 @@ mod common;
 
 use protocol::layout::frame_len as max_frame_len;
 use protocol::{
-    Decoded, Message, MessageKind, Mode, ModeRequest, NodeId, NodeState, ParamAck, ParamGet,
-    ParamStatus, SensorFrame, Setpoint, Status, Stream, decode, encode,
+    Decoded, Message, MessageKind, ModeRequest, NodeId, ParamAck, ParamGet, SensorFrame, Setpoint,
+    Status, Stream, decode, encode,
 };
 
 #[test]
@@ -85,35 +85,8 @@ fn golden_frames_match_an_independent_implementation() {
 
 #[test]
 fn every_enum_variant_round_trips() {
-    let mode_requests = [
-        ModeRequest::Idle,
-        ModeRequest::Manual,
-        ModeRequest::Autopilot,
-        ModeRequest::Surface,
-        ModeRequest::ResetFaults,
-    ];
-    let modes = [
-        Mode::Idle,
-        Mode::Manual,
-        Mode::Autopilot,
-        Mode::Failsafe,
-        Mode::Surface,
-    ];
-    let statuses = [
-        ParamStatus::Accepted,
-        ParamStatus::UnknownKey,
-        ParamStatus::OutOfRange,
-        ParamStatus::NotAllowed,
-        ParamStatus::StorageFailed,
-        ParamStatus::Inconsistent,
-        ParamStatus::Read,
-    ];
-    let states = [
-        NodeState::Initializing,
-        NodeState::Operational,
-        NodeState::Degraded,
-        NodeState::Fault,
-    ];
+    let (mode_requests, modes) = (common::MODE_REQUESTS, common::MODES);
+    let (statuses, states) = (common::PARAM_STATUSES, common::NODE_STATES);
     let mut messages: Vec<Message> = mode_requests.map(Message::ModeRequest).to_vec();
     messages.extend(modes.map(|mode| {
         Message::Status(Status {

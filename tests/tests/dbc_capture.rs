@@ -236,6 +236,17 @@ fn check_frame(frame: &Frame, entry: &Value) -> BTreeMap<String, f64> {
     got
 }
 
+/// Every field of `logged` (what the run recorded at `tick`) is what cantools decoded.
+fn assert_logged(decoded: &BTreeMap<String, f64>, logged: &Message, tick: u32) {
+    layout::fields(logged, &mut |name, value| {
+        assert_eq!(
+            decoded[name].to_bits(),
+            value.to_bits(),
+            "tick {tick}: {name}"
+        );
+    });
+}
+
 #[test]
 fn cantools_decodes_a_closed_loop_capture_with_only_the_dbc() {
     let Some(python) = python_with_cantools() else {
@@ -341,31 +352,14 @@ fn cantools_decodes_a_closed_loop_capture_with_only_the_dbc() {
     assert_eq!(out.records.len(), scenario.ticks as usize);
     for record in &out.records {
         if let Some(sensor) = record.sensor {
-            let got = &sensors[&sensor.tick];
-            let mut fields = Vec::new();
-            layout::fields(&Message::Sensor(sensor), &mut |n, v| fields.push((n, v)));
-            for (name, value) in fields {
-                assert_eq!(
-                    got[name].to_bits(),
-                    value.to_bits(),
-                    "tick {}: {name}",
-                    record.tick
-                );
-            }
-        }
-        let command = &actuators[&record.command.tick];
-        let mut fields = Vec::new();
-        layout::fields(&Message::Actuator(record.command), &mut |n, v| {
-            fields.push((n, v))
-        });
-        for (name, value) in fields {
-            assert_eq!(
-                command[name].to_bits(),
-                value.to_bits(),
-                "tick {}: {name}",
-                record.tick
+            assert_logged(
+                &sensors[&sensor.tick],
+                &Message::Sensor(sensor),
+                record.tick,
             );
         }
+        let command = &actuators[&record.command.tick];
+        assert_logged(command, &Message::Actuator(record.command), record.tick);
         if let Some((status, entry)) = statuses.get(&record.tick) {
             assert_eq!(
                 entry["choices"]["mode"],

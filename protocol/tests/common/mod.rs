@@ -173,3 +173,37 @@ impl SplitMix64 {
         usize::try_from(self.next_u64() % n as u64).unwrap_or(0)
     }
 }
+
+/// Every variant of each wire enum, in declaration (= wire index) order.
+pub const MODE_REQUESTS: [ModeRequest; 5] = [
+    ModeRequest::Idle,
+    ModeRequest::Manual,
+    ModeRequest::Autopilot,
+    ModeRequest::Surface,
+    ModeRequest::ResetFaults,
+];
+/// See [`MODE_REQUESTS`].
+pub const MODES: [Mode; 5] = [
+    Mode::Idle,
+    Mode::Manual,
+    Mode::Autopilot,
+    Mode::Failsafe,
+    Mode::Surface,
+];
+/// See [`MODE_REQUESTS`].
+pub const PARAM_STATUSES: [ParamStatus; 7] = [
+    ParamStatus::Accepted,
+    ParamStatus::UnknownKey,
+    ParamStatus::OutOfRange,
+    ParamStatus::NotAllowed,
+    ParamStatus::StorageFailed,
+    ParamStatus::Inconsistent,
+    ParamStatus::Read,
+];
+/// See [`MODE_REQUESTS`].
+pub const NODE_STATES: [NodeState; 4] = [
+    NodeState::Initializing,
+    NodeState::Operational,
+    NodeState::Degraded,
+    NodeState::Fault,
+];
