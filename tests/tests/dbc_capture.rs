@@ -4,7 +4,8 @@
 //! project logged: the run's records (the sensor frame sent and the actuator frame received
 //! each tick, the mode and faults after it) and `protocol::decode` of the same frame (every
 //! field, the E2E counter and CRC). One frame of each kind the run does not send (manual
-//! command, parameter messages, the operator's heartbeat) is appended to the capture.
+//! command, parameter messages, the operator's heartbeat) and the golden frames of
+//! `docs/protocol.md` are appended to the capture.
 //!
 //! Needs `python3` with cantools (`cargo xtask setup` installs it); without them the test
 //! says so and returns, except under the HIL runner (`AUV_HIL_REQUIRED=1`), where that is a
@@ -93,6 +94,31 @@ fn python_with_cantools() -> Option<std::path::PathBuf> {
         python.display()
     );
     None
+}
+
+/// The golden frames of `docs/protocol.md` (one per message): a CAN tool reads them too.
+fn golden_frames() -> Vec<Frame> {
+    let page = fs::read_to_string(workspace().join("docs/protocol.md")).unwrap();
+    let golden = page
+        .split("## Golden frames")
+        .nth(1)
+        .expect("a golden frames section");
+    let frames: Vec<Frame> = golden
+        .lines()
+        .filter(|line| line.starts_with("| `"))
+        .map(|line| {
+            let columns: Vec<&str> = line.rsplitn(4, " | ").collect();
+            let id = u16::from_str_radix(columns[1].trim_start_matches("0x"), 16).unwrap();
+            let bytes: Vec<u8> = columns[0]
+                .trim_matches(|c| c == '`' || c == '|' || c == ' ')
+                .split(' ')
+                .map(|b| u8::from_str_radix(b, 16).unwrap())
+                .collect();
+            Frame::new(id, &bytes).unwrap()
+        })
+        .collect();
+    assert!(frames.len() >= MessageKind::ALL.len(), "{frames:?}");
+    frames
 }
 
 /// Frames of the kinds a heading step does not send.
@@ -273,6 +299,7 @@ fn cantools_decodes_a_closed_loop_capture_with_only_the_dbc() {
     let mut frames = frames.lock().unwrap().clone();
     let run_frames = frames.len();
     frames.extend(extra_frames());
+    frames.extend(golden_frames());
     let capture = dir.join("capture.log");
     fs::write(&capture, candump(&frames)).unwrap();
 

@@ -8,8 +8,8 @@
 //! `auv_core::FaultFlags::ALL`; CAN FD frames (`BusType` "CAN FD", `VFrameFormat`
 //! StandardCAN_FD). Heartbeats are listed for the three named nodes (autopilot, simulator,
 //! operator); every other node's has the same layout at `0x700 + node`.
-//! `--check` fails when the committed file differs from what would be written (the CI's
-//! `layers` stage runs it).
+//! The same command writes `docs/protocol.md` (`protocol_doc`). `--check` fails when a
+//! committed file differs from what would be written (the CI's `layers` stage runs it).
 
 use std::fmt::Write as _;
 use std::fs;
@@ -68,7 +68,7 @@ fn messages() -> Vec<Message> {
 }
 
 /// (message name, producer, comment) of a kind.
-const fn describe(kind: MessageKind) -> (&'static str, &'static str, &'static str) {
+pub const fn describe(kind: MessageKind) -> (&'static str, &'static str, &'static str) {
     match kind {
         MessageKind::Actuator => (
             "ActuatorFrame",
@@ -234,19 +234,23 @@ pub fn render() -> String {
     out
 }
 
-/// Writes the file, or (`check`) fails when the committed one is stale.
+/// Writes the DBC and `docs/protocol.md`, or (`check`) fails when a committed one is stale.
 pub fn run(repo: &Repo, check: bool) -> Result<()> {
-    let path = repo.root().join(PATH);
-    let wanted = render();
-    if check {
-        let committed = fs::read_to_string(&path).with_context(|| format!("read {PATH}"))?;
-        if committed != wanted {
-            bail!("{PATH} is stale: run `cargo xtask dbc` and commit it");
+    for (file, wanted) in [
+        (PATH, render()),
+        (crate::protocol_doc::PATH, crate::protocol_doc::render()),
+    ] {
+        let path = repo.root().join(file);
+        if check {
+            let committed = fs::read_to_string(&path).with_context(|| format!("read {file}"))?;
+            if committed != wanted {
+                bail!("{file} is stale: run `cargo xtask dbc` and commit it");
+            }
+            println!("dbc: {file} matches the protocol's definitions");
+        } else {
+            fs::write(&path, wanted).with_context(|| format!("write {file}"))?;
+            println!("dbc: wrote {file}");
         }
-        println!("dbc: {PATH} matches the protocol's definitions");
-    } else {
-        fs::write(&path, wanted).with_context(|| format!("write {PATH}"))?;
-        println!("dbc: wrote {PATH}");
     }
     Ok(())
 }

@@ -9,8 +9,8 @@
 //!                        rustdoc -D warnings, thumbv7em core build, MCU image under QEMU (host/MCU digest), board image
 //!                        budgets, HIL suite over vcan
 //! layers                 the crates' dependency rules (auv-core never reaches protocol)
-//! dbc [--check]          write protocol/auv.dbc from the protocol's definitions / fail if
-//!                        the committed one is stale
+//! dbc [--check]          write protocol/auv.dbc and docs/protocol.md from the protocol's
+//!                        definitions / fail if a committed one is stale
 //! mcu build|run|size|core
 //!                        MCU images: build; run the trace under QEMU and compare the digest
 //!                        with the host; text/data/bss against budgets; the core libs for thumbv7em
@@ -51,6 +51,7 @@ mod mutants;
 mod plan;
 mod process;
 mod profile;
+mod protocol_doc;
 mod repo;
 mod setup;
 mod smoke;
@@ -68,7 +69,7 @@ usage: cargo xtask <command>
   setup                      install what the tests need (idempotent)
   ci                         the test command (README, .ci/run)
   layers                     the crates' dependency rules (the core never reaches protocol)
-  dbc [--check]              write protocol/auv.dbc (the bus for CAN tools) / fail if it is stale
+  dbc [--check]              write protocol/auv.dbc and docs/protocol.md / fail if one is stale
   mcu build|run|size|core    MCU images: build / trace under QEMU + digest check / sizes / core libs
   mcu loop                   the node image flies every scenario under QEMU (bit-identical)
   mcu bless                  regenerate ci/expected/mcu/ from `mcu run` and `mcu loop`

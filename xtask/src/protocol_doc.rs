@@ -1,0 +1,294 @@
+//! `docs/protocol.md`: the byte layout of every message for a third party, generated with
+//! the DBC (`cargo xtask dbc`) from the same definitions and checked with it (`--check`).
+//!
+//! Per message its CAN ID, data ID, length, producer and every signal's bytes, type and
+//! unit; the numeric value of every enum; the fault bits; and one golden frame per message
+//! kind in hex, encoded by `protocol::encode` when the file is written, so a stale golden
+//! frame fails `--check` like a stale DBC.
+
+use std::fmt::Write as _;
+
+use auv_core::FaultFlags;
+use protocol::layout::{self, Encoding, HEADER, Role, Signal};
+use protocol::{
+    ActuatorFrame, Heartbeat, LinkCounters, ManualCommand, ManualDemand, Message, MessageKind,
+    Mode, ModeRequest, NodeId, NodeState, PROTOCOL_VERSION, ParamAck, ParamGet, ParamSet,
+    ParamStatus, SensorFrame, Setpoint, Status, Stream, VirtualAxes,
+};
+
+use crate::dbc;
+
+/// Where the file lives, from the repository root.
+pub const PATH: &str = "docs/protocol.md";
+
+/// One sample per message kind (the manual command twice, one per demand), distinct values.
+fn golden_messages() -> Vec<Message> {
+    let surfaces = [0.1, -0.2, 0.3, -0.4, 0.5];
+    vec![
+        Message::Actuator(ActuatorFrame {
+            tick: 1234,
+            surfaces,
+            rpm: 1200.0,
+            achieved: VirtualAxes {
+                roll: 0.01,
+                pitch: -0.05,
+                yaw: 0.25,
+            },
+        }),
+        Message::Sensor(SensorFrame {
+            tick: 1234,
+            roll: 0.02,
+            pitch: -0.1,
+            heading: 1.5,
+            roll_rate: 0.001,
+            pitch_rate: -0.002,
+            yaw_rate: 0.03,
+            depth: 10.5,
+            speed: 1.5,
+            surfaces,
+            rpm: 1190.0,
+        }),
+        Message::ModeRequest(ModeRequest::Autopilot),
+        Message::ManualCommand(ManualCommand {
+            rpm: 800.0,
+            demand: ManualDemand::Surfaces(surfaces),
+        }),
+        Message::ManualCommand(ManualCommand {
+            rpm: 800.0,
+            demand: ManualDemand::Axes(VirtualAxes {
+                roll: 0.0,
+                pitch: -0.1,
+                yaw: 0.2,
+            }),
+        }),
+        Message::Setpoint(Setpoint {
+            heading: 0.785,
+            depth: 15.0,
+            speed: 1.5,
+        }),
+        Message::Status(Status {
+            tick: 1234,
+            mode: Mode::Failsafe,
+            faults: FaultFlags::SENSOR_STALE.union(FaultFlags::LEAK).bits(),
+            overruns: 2,
+            step_time_us: 180,
+            link: LinkCounters {
+                errors: 1,
+                wrong_sequence: 2,
+                repeated: 3,
+                lost: 4,
+                timeouts: 5,
+                ignored: 6,
+            },
+        }),
+        Message::ParamSet(ParamSet {
+            key: 201,
+            value: 0.25,
+        }),
+        Message::ParamAck(ParamAck {
+            key: 201,
+            status: ParamStatus::Accepted,
+            value: 0.25,
+        }),
+        Message::ParamGet(ParamGet { key: 201 }),
+        Message::Heartbeat(Heartbeat {
+            node: NodeId::AUTOPILOT,
+            state: NodeState::Operational,
+            version: PROTOCOL_VERSION,
+            uptime_ms: 60_000,
+        }),
+    ]
+}
+
+fn type_name(signal: &Signal) -> &'static str {
+    match (signal.encoding, signal.values.is_empty()) {
+        (Encoding::U8, false) => "enum (u8)",
+        (Encoding::U8, true) => "u8",
+        (Encoding::U16, _) => "u16",
+        (Encoding::U32, _) => "u32",
+        (Encoding::F32, _) => "f32",
+    }
+}
+
+fn signal_row(out: &mut String, signal: &Signal) {
+    let last = signal.offset + signal.encoding.size() - 1;
+    let bytes = if last == signal.offset {
+        format!("{}", signal.offset)
+    } else {
+        format!("{}-{last}", signal.offset)
+    };
+    let when = match signal.role {
+        Role::Plain => String::new(),
+        Role::Multiplexer => " (selects the fields below)".to_owned(),
+        Role::Muxed(value) => format!(" (when `demand` = {value})"),
+    };
+    let unit = if signal.unit.is_empty() {
+        ""
+    } else {
+        signal.unit
+    };
+    let _ = writeln!(
+        out,
+        "| {bytes} | `{}` | {} | {unit} | {}{when} |",
+        signal.name,
+        type_name(signal),
+        signal.comment
+    );
+}
+
+fn enum_table(out: &mut String, title: &str, values: &[(u8, &str)]) {
+    let _ = writeln!(out, "**{title}**\n\n| value | name |\n|---:|---|");
+    for (value, name) in values {
+        let _ = writeln!(out, "| {value} | `{name}` |");
+    }
+    out.push('\n');
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes
+        .iter()
+        .map(|b| format!("{b:02X}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The whole file.
+pub fn render() -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# The bus, byte by byte (protocol {}.{})\n\n\
+         <!-- generated by `cargo xtask dbc` from protocol::layout; `cargo xtask dbc --check` (CI) fails when it is stale. Do not edit. -->\n\n\
+         Every message of the autopilot bus: CAN ID, E2E data ID, the one frame length of its kind, \
+         producer, and each field's bytes (counted from the first byte of the frame), type and unit. \
+         Integers and floats are little-endian; an enum is one byte, its value below. The same \
+         layout, for CAN tools, is `protocol/auv.dbc`. The E2E header, the CRC and the streams' \
+         counter and timeout windows are described in [protocol/README.md](../protocol/README.md); \
+         the parameter keys carried by `ParamSet`, `ParamGet` and `ParamAck` are listed in \
+         [parameters.md](parameters.md); the fault bits of `Status` are explained in \
+         [faults.md](faults.md).\n",
+        PROTOCOL_VERSION.major, PROTOCOL_VERSION.minor
+    );
+    out.push_str("## Messages\n\n");
+    for kind in MessageKind::ALL {
+        let (name, producer, comment) = dbc::describe(kind);
+        let id = match kind {
+            MessageKind::Heartbeat => "0x700 + node".to_owned(),
+            other => format!("{:#05X}", Stream::of(other).can_id()),
+        };
+        let data_id = match kind {
+            MessageKind::Heartbeat => "0xA700 + node".to_owned(),
+            other => format!("{:#06X}", Stream::of(other).data_id()),
+        };
+        let producer = if producer.is_empty() {
+            "every node"
+        } else {
+            producer
+        };
+        let _ = writeln!(
+            out,
+            "### {name}\n\nCAN ID {id}, data ID {data_id}, {} bytes (CAN FD), from {producer}: {comment}.\n\n\
+             | bytes | signal | type | unit | what |\n|---|---|---|---|---|",
+            layout::frame_len(kind)
+        );
+        for signal in HEADER.iter().chain(layout::signals(kind)) {
+            signal_row(&mut out, signal);
+        }
+        let used = layout::used_len(kind);
+        if used < layout::frame_len(kind) {
+            let _ = writeln!(
+                out,
+                "| {used}-{} | | | | zero padding |",
+                layout::frame_len(kind) - 1
+            );
+        }
+        out.push('\n');
+    }
+    out.push_str("## Enum values\n\nThe value on the wire is the variant's index, in the order of the Rust declaration.\n\n");
+    enum_table(&mut out, "`Status.mode` (`Mode`)", &layout::MODE_VALUES);
+    enum_table(
+        &mut out,
+        "`ModeRequest.request` (`ModeRequest`)",
+        &layout::MODE_REQUEST_VALUES,
+    );
+    enum_table(
+        &mut out,
+        "`ParamAck.status` (`ParamStatus`)",
+        &layout::PARAM_STATUS_VALUES,
+    );
+    enum_table(
+        &mut out,
+        "`Heartbeat.state` (`NodeState`)",
+        &layout::NODE_STATE_VALUES,
+    );
+    enum_table(
+        &mut out,
+        "`ManualCommand.demand` (`ManualDemand`)",
+        &layout::MANUAL_DEMAND_VALUES,
+    );
+    out.push_str(
+        "## Fault bits (`Status.faults`, u16 at bytes 8-9)\n\n\
+         Bits not listed are reserved and sent as 0. In the DBC each bit is its own 1-bit signal, `fault_<name>`.\n\n\
+         | bit | mask | name |\n|---:|---|---|\n",
+    );
+    for (flag, name) in FaultFlags::ALL {
+        let bits = flag.bits();
+        let _ = writeln!(
+            out,
+            "| {} | {bits:#06X} | `{name}` |",
+            bits.trailing_zeros()
+        );
+    }
+    out.push_str(
+        "\n## Golden frames\n\n\
+         One frame per message (E2E counter 0x5A), as `protocol::encode` writes it: a decoder \
+         written from this page must read back exactly the message in the first column.\n\n\
+         | message | CAN ID | frame (hex) |\n|---|---|---|\n",
+    );
+    for message in golden_messages() {
+        match protocol::encode(&message, 0x5A) {
+            Ok(frame) => {
+                let _ = writeln!(
+                    out,
+                    "| `{message:?}` | {:#05X} | `{}` |",
+                    frame.id(),
+                    hex(frame.payload())
+                );
+            }
+            Err(error) => {
+                let _ = writeln!(out, "| `{message:?}` | | encoding failed: {error} |");
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_frames_cover_every_kind_and_decode_back() {
+        let messages = golden_messages();
+        for kind in MessageKind::ALL {
+            assert!(messages.iter().any(|m| m.kind() == kind), "{kind:?}");
+        }
+        for message in messages {
+            let frame = protocol::encode(&message, 0x5A).unwrap();
+            let decoded = protocol::decode(frame.id(), frame.payload()).unwrap();
+            assert_eq!(decoded.message, message);
+        }
+    }
+
+    #[test]
+    fn the_page_has_the_mode_order_and_every_golden_frame() {
+        let page = render();
+        assert!(
+            page.contains("| 3 | `Failsafe` |\n| 4 | `Surface` |"),
+            "{page}"
+        );
+        assert!(page.contains("| 10 | 0x0400 | `LEAK` |"));
+        assert!(page.matches("| `").count() >= 11);
+        assert!(!page.contains("encoding failed"));
+    }
+}
