@@ -22,6 +22,7 @@ pub mod boot;
 pub mod cost;
 pub mod link;
 pub mod lockstep;
+pub mod memcpy;
 pub mod node;
 pub mod realtime;
 pub mod semihosting;

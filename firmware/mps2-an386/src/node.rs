@@ -8,6 +8,7 @@ use crate::boot::{self, Booted};
 use crate::cost::{self, Calibration, Histogram};
 use crate::link::{ByteLink, StreamBus};
 use crate::lockstep;
+use crate::memcpy;
 use crate::realtime;
 use crate::stack::{self, Painted};
 
@@ -17,6 +18,10 @@ pub fn main<L: ByteLink>(link: L) -> ! {
         defmt::error!("core peripherals already taken");
         board::exit(false)
     };
+    if !memcpy::self_test() {
+        defmt::error!("memcpy self-test failed");
+        board::exit(false)
+    }
     cost::start(&mut peripherals.SYST);
     let calibration = cost::calibrate();
     let ok = serve(link, &mut peripherals.SYST, calibration, stack::paint());
