@@ -1,12 +1,12 @@
 //! Plots of a run: one figure, as SVG and PNG, drawn after the run from its records (never
 //! in the tick loop).
 //!
-//! Left column: the manoeuvre's standard plot ([`standard`]: the zig-zag's heading and
+//! Left column: the manoeuvre's standard plot (`standard`: the zig-zag's heading and
 //! rudder overlay, the spiral's r–δ curve, ...) above the track, or the track alone. Right:
-//! eight time histories ([`history`]). Each panel's legend sits in its header row, never
+//! eight time histories (`history`). Each panel's legend sits in its header row, never
 //! over the data; every line is min/max decimated ([`decimate`]) so peaks survive; text is
 //! drawn with the embedded font ([`font`]). Panels are built as data ([`spec`]) and then
-//! drawn ([`draw`]).
+//! drawn (`draw`).
 
 pub mod decimate;
 mod draw;

@@ -1,6 +1,6 @@
 //! What a panel shows, as plain data: lines, reference rules, markers, labels. The panels
-//! are built from the records first ([`super::history`], [`super::standard`]) and drawn
-//! afterwards ([`super::draw`]), so what a figure holds can be tested without pixels.
+//! are built from the records first (`history`, `standard`) and drawn
+//! afterwards (`draw`), so what a figure holds can be tested without pixels.
 
 use super::decimate;
 use plotters::style::RGBColor;
