@@ -48,6 +48,12 @@ pub trait ByteLink {
         false
     }
 
+    /// Bytes lost before [`Self::read_available`] took them (a full receive queue). The
+    /// packets they belonged to fail to decode and are counted there too.
+    fn dropped(&self) -> u32 {
+        0
+    }
+
     /// Takes the bytes that are waiting, without waiting: 0 when none. Only links with
     /// [`Self::POLLED`] implement it; for the others it never reads.
     ///

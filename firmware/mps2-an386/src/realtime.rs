@@ -56,6 +56,8 @@ pub struct Run {
     pub skipped: u32,
     /// Longest step \[SysTick ticks, 40 ns\].
     pub longest_step_ticks: u32,
+    /// Received bytes the link dropped ([`ByteLink::dropped`]).
+    pub dropped_bytes: u32,
 }
 
 #[exception]
@@ -103,6 +105,7 @@ pub fn run<L: ByteLink>(
         periods: 0,
         skipped: 0,
         longest_step_ticks: 0,
+        dropped_bytes: 0,
     };
     let mut next = 1_u32;
     run.ended = loop {
@@ -148,5 +151,6 @@ pub fn run<L: ByteLink>(
     };
     systick.disable_interrupt();
     run.periods = periods();
+    run.dropped_bytes = bus.link().dropped();
     run
 }

@@ -89,11 +89,6 @@ pub fn on_receive_interrupt() {
     }
 }
 
-/// Bytes the receive interrupt dropped because the loop did not read them in time.
-pub fn dropped() -> u32 {
-    RX.dropped.load(Ordering::Relaxed)
-}
-
 /// The UART0 interrupt line.
 #[derive(Clone, Copy)]
 struct Uart0Rx;
@@ -208,6 +203,10 @@ impl ByteLink for Uart {
         unsafe {
             NVIC::unmask(Uart0Rx);
         }
+    }
+
+    fn dropped(&self) -> u32 {
+        RX.dropped.load(Ordering::Relaxed)
     }
 
     fn pending(&self) -> bool {
