@@ -2,7 +2,7 @@
 
 use crate::message::{ManualDemand, Message};
 
-/// Every field of `message` with its signal name (as in [`signals`]), in wire order, widened
+/// Every field of `message` with its signal name (as in [`super::signals`]), in wire order, widened
 /// to f64 (exactly: every u32 and f32 is an f64); enums as their index, the manual demand's
 /// variant as `demand`. For loggers and tools that want the values by name; the tests check
 /// that each equals the bytes at its signal's offset.
