@@ -55,7 +55,14 @@ pub struct Operator {
     rpm: f32,
     setpoint: protocol::Setpoint,
     pilot: Pilot,
+    /// Ticks the last new setpoint is still to be sent again ([`SETPOINT_REPEATS`]).
+    resend: u8,
 }
+
+/// A new setpoint goes out on this many more ticks after the first: a setpoint is sent on
+/// change only, and one lost frame (1 % loss on a bus) would otherwise leave the vehicle on
+/// the old one for the rest of the run. The core stores a repeated setpoint unchanged.
+const SETPOINT_REPEATS: u8 = 2;
 
 impl Operator {
     /// The operator of `scenario`, arming at the first tick the preset allows.
@@ -81,6 +88,7 @@ impl Operator {
                 speed: f32_of(init.speed),
             },
             pilot: Pilot::Waiting,
+            resend: 0,
         })
     }
 
@@ -107,6 +115,7 @@ impl Operator {
         if self.pilot == Pilot::Waiting && tick < self.start_tick {
             return;
         }
+        let before = out.len();
         let mut orders = Orders {
             tick,
             period: self.period,
@@ -116,6 +125,16 @@ impl Operator {
             marks,
         };
         self.manoeuvre.fly(&mut self.pilot, frame, &mut orders);
+        let sent = out.get(before..).is_some_and(|new| {
+            new.iter()
+                .any(|c| matches!(c, OperatorCommand::Setpoint(_)))
+        });
+        if sent {
+            self.resend = SETPOINT_REPEATS;
+        } else if self.resend > 0 {
+            self.resend -= 1;
+            out.push(OperatorCommand::Setpoint(self.setpoint));
+        }
     }
 
     /// Reads the status after the exchange of `tick`: marks arming, fails if arming takes
@@ -147,5 +166,48 @@ impl Operator {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setpoints(commands: &[OperatorCommand]) -> Vec<f32> {
+        commands
+            .iter()
+            .filter_map(|c| match c {
+                OperatorCommand::Setpoint(s) => Some(s.heading),
+                _ => None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_new_setpoint_goes_out_on_three_ticks_in_a_row_and_then_stops() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join("remus_heading_step.toml");
+        let scenario = Scenario::from_file(&path).unwrap();
+        let mut operator = Operator::new(&scenario).unwrap();
+        let step = operator.start_tick;
+        let mut marks = Vec::new();
+        let mut sent = Vec::new();
+        for tick in step - 5..step + 10 {
+            let mut out = Vec::new();
+            operator.commands(tick, None, &mut out, &mut marks);
+            // Armed long before the step (the arming commands are not looked at here).
+            operator.armed = true;
+            sent.push((tick, setpoints(&out)));
+        }
+        let with_setpoint: Vec<u32> = sent
+            .iter()
+            .filter(|(tick, s)| *tick >= step - 1 && !s.is_empty())
+            .map(|(tick, _)| *tick)
+            .collect();
+        assert_eq!(with_setpoint, vec![step, step + 1, step + 2], "{sent:?}");
+        let headings: Vec<f32> = sent.iter().flat_map(|(_, s)| s.clone()).collect();
+        let target = headings.last().copied().unwrap();
+        assert!((target - 45_f32.to_radians()).abs() < 1e-6, "{headings:?}");
     }
 }
