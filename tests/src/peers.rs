@@ -113,16 +113,19 @@ pub fn cangen(iface: &str, args: &[&str]) {
     assert!(output.status.success(), "cangen {all:?}: {}", text(&output));
 }
 
-/// `canplayer -I <log> <iface>=<logged iface>`: replays a candump log onto `iface`, with
-/// `-t` (ignore the log's timestamps) and a `gap_ms` gap between frames.
+/// `canplayer -I <log> <iface>=<logged iface>`: replays a candump log onto `iface` at the
+/// pace of the log's own timestamps (each frame as long after the first as it was captured).
+///
+/// Not `-t -g <ms>`: with `-t` canplayer in the TCG VM sent a whole capture as one burst
+/// (frames about 25 µs apart, whatever `-g` asked), which the kernel then drops in part at
+/// a receiver that is slower than the burst.
 ///
 /// # Panics
 /// When canplayer fails.
-pub fn canplayer(iface: &str, logged_iface: &str, log: &Path, gap_ms: u32) {
+pub fn canplayer(iface: &str, logged_iface: &str, log: &Path) {
     let map = format!("{iface}={logged_iface}");
-    let gap = gap_ms.to_string();
     let log = log.display().to_string();
-    let args = ["-I", log.as_str(), "-t", "-g", gap.as_str(), map.as_str()];
+    let args = ["-I", log.as_str(), map.as_str()];
     let output = run(&tool("canplayer"), args, ONE_SHOT);
     assert!(
         output.status.success(),

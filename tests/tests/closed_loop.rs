@@ -406,11 +406,16 @@ fn garbage_wrong_lengths_wrong_ids_and_error_frames_change_nothing() {
     assert_eq!(count(&["steps"]), u64::from(reference(&HEADING_STEP).ticks));
 }
 
-/// The lines of a candump capture up to and including the sensor frame of tick `last`.
+/// The lines of a candump capture from its first protocol frame up to and including the
+/// sensor frame of tick `last` (the markers and the wait for the autopilot before the
+/// flight are left out, so a replay at the capture's pace starts with the flight's frames).
 fn capture_until_tick(capture: &Path, last: u32, into: &Path) -> usize {
     let text = fs::read_to_string(capture).expect("read capture");
     let mut kept = Vec::new();
-    for line in text.lines() {
+    let lines = text
+        .lines()
+        .skip_while(|line| peers::decode_frame(line).is_none());
+    for line in lines {
         kept.push(line);
         if let Some(protocol::Message::Sensor(s)) = peers::decode_line(line)
             && s.tick >= last
@@ -454,9 +459,10 @@ fn replayed_old_frames_are_refused_and_change_nothing() {
             );
             std::thread::sleep(Duration::from_millis(20));
         }
-        // 1 ms apart: a burst faster than the autopilot drains its socket (debug build in
-        // the VM) would be dropped by the kernel, not by the firmware.
-        peers::canplayer(&iface, &iface, &replay, 1);
+        // At the capture's own pace: the frames come as fast as the first flight sent them,
+        // which the autopilot drained then. A burst faster than it drains its socket (debug
+        // build in the VM) would be dropped by the kernel, not refused by the firmware.
+        peers::canplayer(&iface, &iface, &replay);
     };
     let flight = fly(
         &vcan,
