@@ -618,3 +618,243 @@ fn a_virtual_manual_demand_beyond_the_tail_or_not_finite_is_refused() {
         assert_eq!(autopilot.set_manual(bad), Err(CommandError::NonFinite));
     }
 }
+
+/// `sample(k)` at `depth`, with the shaft and the surfaces where `out` commanded them (an
+/// ideal actuator: the feedback check stays quiet however long the test runs).
+fn followed(k: u32, depth: f32, out: &Outputs) -> NavSample {
+    NavSample {
+        depth: Meters::new(depth),
+        rpm: out.rpm,
+        surfaces: out.surfaces,
+        ..sample(k)
+    }
+}
+
+#[test]
+fn the_accepted_setpoint_and_the_estimate_are_read_back() {
+    let mut autopilot = Autopilot::new(remus100()).expect("valid");
+    assert_eq!(autopilot.setpoint(), None);
+    assert_eq!(autopilot.estimate(), None);
+    autopilot.set_setpoint(SETPOINT).expect("valid setpoint");
+    assert_eq!(autopilot.setpoint(), Some(SETPOINT));
+    // The first sample starts the estimate at its values.
+    step(&mut autopilot, Some(sample(0)));
+    let estimate = autopilot.estimate().expect("a sample was taken in");
+    assert_eq!(estimate.depth, sample(0).depth);
+    assert_eq!(estimate.speed, sample(0).speed);
+}
+
+#[test]
+fn arming_restarts_the_estimate_from_the_sample_at_hand_and_a_change_of_armed_mode_does_not() {
+    // Idle at 5 m, then the first armed sample reads 7 m (the vehicle was moved while idle):
+    // the loops start from 7 m, not from a filtered value on its way there.
+    let mut autopilot = remus_with_stream(50);
+    autopilot.set_setpoint(SETPOINT).expect("valid setpoint");
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Manual),
+        Ok(Mode::Manual)
+    );
+    let out = step(&mut autopilot, Some(followed(50, 7.0, &Outputs::default())));
+    assert_eq!(out.mode, Mode::Manual);
+    let depth = |a: &Autopilot| a.estimate().expect("estimate").depth;
+    assert_eq!(depth(&autopilot), Meters::new(7.0));
+    // Manual to Autopilot is no arming: the same 2 m jump is filtered (1 s time constant).
+    let mut out = out;
+    for k in 0..50 {
+        out = step(&mut autopilot, Some(followed(51 + k, 7.0, &out)));
+    }
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Autopilot),
+        Ok(Mode::Autopilot)
+    );
+    step(&mut autopilot, Some(followed(101, 9.0, &out)));
+    let filtered = depth(&autopilot).get();
+    assert!(filtered > 7.0 && filtered < 7.5, "{filtered}");
+}
+
+#[test]
+fn a_propeller_still_turning_when_armed_is_picked_up_at_its_measured_speed() {
+    // REMUS shaft: 1525 rpm/s, 15.25 rpm per tick. Idle, the shaft coasting at 600 rpm;
+    // Manual asks for 1000 rpm: the ramp starts from 600, not from the Idle command's 0.
+    let mut autopilot = Autopilot::new(remus100()).expect("valid");
+    let coasting = |k: u32| NavSample {
+        rpm: Rpm::new(600.0),
+        ..sample(k)
+    };
+    for k in 0..3 {
+        let out = step(&mut autopilot, Some(coasting(k)));
+        assert_eq!(out.rpm, Rpm::ZERO);
+    }
+    autopilot
+        .set_manual(surfaces_command([Radians::ZERO; MAX_SURFACES], 1000.0))
+        .expect("valid");
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Manual),
+        Ok(Mode::Manual)
+    );
+    let out = step(&mut autopilot, Some(coasting(3)));
+    assert!((out.rpm.get() - 615.25).abs() < 1e-3, "{:?}", out.rpm);
+}
+
+#[test]
+fn a_change_of_armed_mode_keeps_the_propeller_ramp_where_it_was_commanded() {
+    // Manual ramps toward 1000 rpm; the measured shaft lags behind at 0 rpm. Autopilot takes
+    // over from the commanded rpm (one tick's 15.25 rpm away at most), not the measurement.
+    let mut autopilot = remus_with_stream(3);
+    autopilot.set_setpoint(SETPOINT).expect("valid setpoint");
+    autopilot
+        .set_manual(surfaces_command([Radians::ZERO; MAX_SURFACES], 1000.0))
+        .expect("valid");
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Manual),
+        Ok(Mode::Manual)
+    );
+    let mut before = Outputs::default();
+    for k in 0..10 {
+        before = step(&mut autopilot, Some(sample(10 + k)));
+    }
+    assert!((before.rpm.get() - 152.5).abs() < 1e-3, "{:?}", before.rpm);
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Autopilot),
+        Ok(Mode::Autopilot)
+    );
+    let out = step(&mut autopilot, Some(sample(20)));
+    assert_eq!(out.mode, Mode::Autopilot);
+    assert!(
+        (out.rpm - before.rpm).abs().get() <= 15.25 + 1e-3,
+        "{:?} after {:?}",
+        out.rpm,
+        before.rpm
+    );
+}
+
+#[test]
+fn a_propeller_short_of_its_demand_in_manual_holds_the_speed_integral_as_the_autopilot_takes_over()
+{
+    // At 1.5 m/s a shaft still ramping up through 152.5 rpm gives less thrust than the speed
+    // loop will ask for: on the first Autopilot tick the speed integral holds (it grows by
+    // ki·e·dt when the autopilot is armed from Idle, the propeller having followed its
+    // command).
+    let setpoint = Setpoint {
+        speed: MetersPerSecond::new(2.0),
+        ..SETPOINT
+    };
+    let from_manual = {
+        let mut autopilot = remus_with_stream(3);
+        autopilot.set_setpoint(setpoint).expect("valid setpoint");
+        autopilot
+            .set_manual(surfaces_command([Radians::ZERO; MAX_SURFACES], 1000.0))
+            .expect("valid");
+        autopilot.request_mode(ModeRequest::Manual).expect("armed");
+        for k in 0..10 {
+            step(&mut autopilot, Some(sample(10 + k)));
+        }
+        autopilot
+            .request_mode(ModeRequest::Autopilot)
+            .expect("armed");
+        step(&mut autopilot, Some(sample(20)))
+    };
+    let from_idle = {
+        let mut autopilot = remus_with_stream(3);
+        autopilot.set_setpoint(setpoint).expect("valid setpoint");
+        for k in 0..10 {
+            step(&mut autopilot, Some(sample(10 + k)));
+        }
+        autopilot
+            .request_mode(ModeRequest::Autopilot)
+            .expect("armed");
+        step(&mut autopilot, Some(sample(20)))
+    };
+    assert_eq!(from_manual.mode, Mode::Autopilot);
+    assert_eq!(from_idle.mode, Mode::Autopilot);
+    let wound = from_idle.thrust.get() - from_manual.thrust.get();
+    // REMUS speed loop: ki = 1 N/(m/s)/s, e = 0.5 m/s, dt = 10 ms.
+    assert!(
+        (wound - 0.005).abs() < 1e-4,
+        "{from_manual:?} {from_idle:?}"
+    );
+}
+
+#[test]
+fn surfacing_stops_the_propeller_at_the_surface_and_a_wave_does_not_restart_it() {
+    let mut autopilot = armed();
+    autopilot.raise_fault(FaultFlags::LEAK);
+    let mut out = step(&mut autopilot, Some(sample(700)));
+    let mut k = 701;
+    for _ in 0..100 {
+        out = step(&mut autopilot, Some(followed(k, 5.0, &out)));
+        k += 1;
+    }
+    assert_surfacing_with_thrust(&out);
+    // At the surface (the estimate below surfaced_depth, 0.5 m): neutral, the shaft ramps
+    // down to 0 rpm.
+    for _ in 0..800 {
+        out = step(&mut autopilot, Some(followed(k, 0.0, &out)));
+        k += 1;
+    }
+    assert_eq!(out.mode, Mode::Surface);
+    assert_eq!(out.rpm, Rpm::ZERO);
+    assert_eq!(out.pitch_command, Radians::ZERO);
+    assert!(out.surfaces.iter().all(|a| a.get() == 0.0), "{out:?}");
+    // A wave trough puts the sensor 1.5 m down for 3 s: the vehicle stays surfaced.
+    for _ in 0..300 {
+        out = step(&mut autopilot, Some(followed(k, 1.5, &out)));
+        k += 1;
+        assert_eq!(out.rpm, Rpm::ZERO, "tick {k}");
+        assert_eq!(out.pitch_command, Radians::ZERO, "tick {k}");
+    }
+    assert!(autopilot.estimate().expect("estimate").depth.get() > 1.0);
+    assert_eq!(out.mode, Mode::Surface);
+}
+
+#[test]
+fn failsafe_ramps_the_propeller_down_at_the_shaft_rate() {
+    // Manual at 1000 rpm (reached after ⌈1000/15.25⌉ = 66 ticks); a fault: Failsafe drives the
+    // shaft to 0 through its rate limit, 15.25 rpm a tick, not at once.
+    let mut autopilot = remus_with_stream(3);
+    autopilot
+        .set_manual(surfaces_command([Radians::ZERO; MAX_SURFACES], 1000.0))
+        .expect("valid");
+    autopilot.request_mode(ModeRequest::Manual).expect("armed");
+    let mut out = Outputs::default();
+    for k in 0..70 {
+        out = step(&mut autopilot, Some(followed(10 + k, 5.0, &out)));
+    }
+    assert_eq!(out.rpm, Rpm::new(1000.0));
+    autopilot.raise_fault(FaultFlags::LOOP_OVERRUN);
+    for tick in 1..=3 {
+        out = step(&mut autopilot, Some(followed(100 + tick, 5.0, &out)));
+        assert_eq!(out.mode, Mode::Failsafe);
+        let expected = 1000.0 - 15.25 * tick as f32;
+        assert!((out.rpm.get() - expected).abs() < 1e-3, "{:?}", out.rpm);
+    }
+}
+
+#[test]
+fn manual_reports_the_demand_of_its_surfaces_and_keeps_the_last_heading_reference() {
+    // From Autopilot (its heading reference on its way to 45°) to Manual with ±10°
+    // on two fins: the demand telemetry is what the commanded surfaces give (before slewing),
+    // the heading reference the last one the heading loop had.
+    let mut autopilot = armed();
+    let before = step(&mut autopilot, Some(sample(300)));
+    assert!(before.heading_reference.get() > 0.0, "{before:?}");
+    let mut surfaces = [Radians::ZERO; MAX_SURFACES];
+    surfaces[0] = Radians::from_degrees(10.0);
+    surfaces[1] = Radians::from_degrees(-10.0);
+    autopilot
+        .set_manual(surfaces_command(surfaces, 0.0))
+        .expect("valid");
+    assert_eq!(
+        autopilot.request_mode(ModeRequest::Manual),
+        Ok(Mode::Manual)
+    );
+    let allocator = Allocator::new(&remus100().vehicle.tail).unwrap();
+    let wanted = allocator.achieved(&surfaces);
+    assert!(wanted.yaw.get().abs() > 0.05, "{wanted:?}");
+    for k in 0..3 {
+        let out = step(&mut autopilot, Some(sample(301 + k)));
+        assert_eq!(out.mode, Mode::Manual);
+        assert_eq!(out.demand, wanted);
+        assert_eq!(out.heading_reference, before.heading_reference);
+    }
+}
