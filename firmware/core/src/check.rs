@@ -273,6 +273,51 @@ mod tests {
     }
 
     #[test]
+    fn each_bound_holds_at_its_closed_ends_and_not_past_its_open_ones() {
+        let cases: [(Bound<f64>, f64, bool); 28] = [
+            (Bound::Finite, -1e300, true),
+            (Bound::Positive, 1e-9, true),
+            (Bound::Positive, 0.0, false),
+            (Bound::NonNegative, 0.0, true),
+            (Bound::NonNegative, -1e-9, false),
+            (Bound::NonPositive, 0.0, true),
+            (Bound::NonPositive, 1e-9, false),
+            (Bound::Fraction, 1.0, true),
+            (Bound::Fraction, 1.5, false),
+            (Bound::Deduction, 0.0, true),
+            (Bound::Deduction, -0.5, false),
+            (Bound::Probability, 0.5, true),
+            (Bound::Probability, -0.5, false),
+            (Bound::Probability, 1.5, false),
+            (Bound::AtLeast(2.0), 2.0, true),
+            (Bound::AtLeast(2.0), 1.9, false),
+            (Bound::Above(2.0), 2.1, true),
+            (Bound::Above(2.0), 2.0, false),
+            (Bound::AtMost(2.0), 2.0, true),
+            (Bound::AtMost(2.0), 2.1, false),
+            (Bound::Below(2.0), 1.9, true),
+            (Bound::Below(2.0), 2.0, false),
+            (Bound::Within { min: 0.0, max: 5.0 }, 0.0, true),
+            (Bound::Within { min: 0.0, max: 5.0 }, 2.5, true),
+            (Bound::Within { min: 0.0, max: 5.0 }, 5.0, true),
+            (Bound::Within { min: 0.0, max: 5.0 }, -0.1, false),
+            (Bound::Within { min: 0.0, max: 5.0 }, 5.1, false),
+            (
+                Bound::Within {
+                    min: -3.0,
+                    max: -1.0,
+                },
+                -2.0,
+                true,
+            ),
+        ];
+        for (bound, value, holds) in cases {
+            assert_eq!(bound.holds(value), holds, "{bound:?} {value}");
+            assert_eq!(bound.check(value).is_ok(), holds, "{bound:?} {value}");
+        }
+    }
+
+    #[test]
     fn no_bound_passes_nan_or_infinity() {
         let bounds = [
             Bound::Finite,
