@@ -11,7 +11,7 @@ type Case = (fn(&mut Config), ConfigError);
 #[test]
 fn each_wrong_field_is_named() {
     let base = remus100();
-    let cases: [Case; 10] = [
+    let cases: [Case; 17] = [
         (
             |c| c.vehicle.length = Meters::new(f32::NAN),
             ConfigError::NonFinite("vehicle.length"),
@@ -33,6 +33,30 @@ fn each_wrong_field_is_named() {
             ConfigError::OutOfRange("vehicle.tail.fins[2]"),
         ),
         (
+            |c| c.vehicle.tail.fins[0].limits.max_deflection = Radians::new(2.0),
+            ConfigError::OutOfRange("vehicle.tail.fins[0]"),
+        ),
+        (
+            |c| c.vehicle.tail.fins[1].angle = Radians::new(f32::NAN),
+            ConfigError::NonFinite("vehicle.tail.fins[1]"),
+        ),
+        (
+            |c| c.vehicle.tail.fins[3].limits.max_rate = RadiansPerSecond::new(-1.0),
+            ConfigError::OutOfRange("vehicle.tail.fins[3]"),
+        ),
+        (
+            |c| c.estimator.heading_time_constant = Seconds::new(-1.0),
+            ConfigError::OutOfRange("estimator.heading_time_constant"),
+        ),
+        (
+            |c| c.estimator.max_gyro_bias = RadiansPerSecond::new(f32::NAN),
+            ConfigError::NonFinite("estimator.max_gyro_bias"),
+        ),
+        (
+            |c| c.speed.gains.integral = -1.0,
+            ConfigError::OutOfRange("speed.gains"),
+        ),
+        (
             |c| c.heading.gain_scale = 2.0,
             ConfigError::OutOfRange("heading.gain_scale"),
         ),
@@ -51,6 +75,10 @@ fn each_wrong_field_is_named() {
         (
             |c| c.sensors.max_depth = Meters::new(50.0),
             ConfigError::OutOfRange("sensors.max_depth"),
+        ),
+        (
+            |c| c.sensors.min_depth = Meters::new(f32::NAN),
+            ConfigError::NonFinite("sensors.min_depth"),
         ),
     ];
     for (mutate, expected) in cases {
@@ -73,6 +101,37 @@ fn component_errors_are_passed_through() {
         fin.angle = Radians::ZERO;
     }
     assert!(matches!(c.validate(), Err(ConfigError::Tail(_))));
+}
+
+#[test]
+fn every_error_names_the_field_and_what_is_wrong_with_it() {
+    extern crate std;
+    use std::string::ToString;
+    let cases = [
+        (
+            ConfigError::NonFinite("vehicle.length"),
+            "`vehicle.length` is not finite",
+        ),
+        (
+            ConfigError::OutOfRange("heading.gain_scale"),
+            "`heading.gain_scale` is out of its range",
+        ),
+        (
+            ConfigError::Propeller(PropellerError::NonFinite),
+            "`vehicle.propeller`: a propeller parameter is not finite",
+        ),
+        (
+            ConfigError::Tail(AllocationError::BadLimits),
+            "`vehicle.tail`: a surface's deflection or rate limit is invalid",
+        ),
+        (
+            ConfigError::SuctionTable(SuctionTableError::NonFinite),
+            "`depth.suction`: a suction table value is not finite",
+        ),
+    ];
+    for (error, message) in cases {
+        assert_eq!(error.to_string(), message);
+    }
 }
 
 proptest! {
