@@ -7,6 +7,7 @@ mod support;
 
 use super::*;
 use crate::units::{NewtonMeters, RadiansPerSecond};
+use core::f32::consts::PI;
 use support::{OPTIONS, assert_angles, wrench};
 
 const TOP: usize = 0;
@@ -377,4 +378,72 @@ fn bad_geometries_are_refused() {
         });
         assert_eq!(Allocator::new(&sail), Err(AllocationError::BadSailPlane));
     }
+}
+
+#[test]
+fn each_non_finite_demand_component_alone_counts_as_zero_and_is_flagged() {
+    // The rest of each demand is well within reach: only the bad component sets the flag.
+    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        for axis in 0..3 {
+            let mut wanted = [0.02, 0.05, 0.1];
+            wanted[axis] = bad;
+            let a = allocate(&cruciform(), wanted[0], wanted[1], wanted[2]);
+            assert!(a.saturated, "{wanted:?}: {a:?}");
+            let achieved = [a.achieved.roll, a.achieved.pitch, a.achieved.yaw];
+            wanted[axis] = 0.0;
+            assert_angles(&achieved, &wanted);
+        }
+    }
+}
+
+/// A cruciform tail with a sail-plane pair strong enough to reach a pitch demand of π.
+fn with_strong_sail() -> Allocator {
+    let mut geometry = TailGeometry::cruciform(limits(0.35), 50.0);
+    geometry.sail_plane = Some(SailPlane {
+        pitch_effectiveness: -8.0,
+        pitch_share: 0.5,
+        limits: limits(0.4),
+    });
+    Allocator::new(&geometry).unwrap()
+}
+
+#[test]
+fn a_pitch_demand_of_pi_that_the_surfaces_reach_is_met_unflagged() {
+    // Sail 0.4 × 8 = 3.2 plus the tail's 0.35: π is inside the reachable set.
+    let a = allocate(&with_strong_sail(), 0.0, PI, 0.0);
+    assert!(!a.saturated, "{a:?}");
+    assert!((a.achieved.pitch.get() - PI).abs() < OPTIONS.angle, "{a:?}");
+}
+
+#[test]
+fn a_demand_beyond_pi_is_clamped_to_pi_and_flagged_even_when_pi_is_reachable() {
+    for (wanted, clamped) in [(4.0, PI), (-4.0, -PI)] {
+        let a = allocate(&with_strong_sail(), 0.0, wanted, 0.0);
+        assert!(a.saturated, "{a:?}");
+        assert!(
+            (a.achieved.pitch.get() - clamped).abs() < OPTIONS.angle,
+            "{a:?}"
+        );
+    }
+}
+
+#[test]
+fn sail_planes_keep_their_share_where_a_tail_face_is_all_but_parallel_to_pitch() {
+    // The port plane 10 µrad off 270°: the yaw face of the lateral pair (starboard, port)
+    // tilts 5 µrad toward pitch (normal ≈ (−ε, −ε/2, 1)), too little for the tail's line
+    // search along pitch to use it, yet the sail planes (8 × 0.4 rad of pitch) move that
+    // face's reach by 0.4 × 8 × 5e-6 = 1.6e-5. A yaw of 0.35 + 4e-6, just beyond the
+    // tail's own 0.35 but within the whole set's, leaves the sail planes their share:
+    // 0.5 × 0.1 / −8 = −0.00625 rad, and the tail the rest of the pitch.
+    let mut geometry = TailGeometry::cruciform(limits(0.35), 50.0);
+    geometry.fins[PORT].angle = Radians::new(3.0 * core::f32::consts::FRAC_PI_2 + 1e-5);
+    geometry.sail_plane = with_strong_sail().geometry().sail_plane;
+    let allocator = Allocator::new(&geometry).unwrap();
+    let a = allocate(&allocator, 0.0, 0.1, 0.35 + 4e-6);
+    assert!(
+        (a.surfaces[SAIL_PLANE].get() + 0.006_25).abs() < OPTIONS.angle,
+        "{a:?}"
+    );
+    let achieved = [a.achieved.roll, a.achieved.pitch, a.achieved.yaw];
+    assert_angles(&achieved, &[0.0, 0.1, 0.35]);
 }
