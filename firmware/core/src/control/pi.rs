@@ -184,9 +184,16 @@ mod tests {
     /// First-order plant y' = u + d − y (τ = 1 s), setpoint 1, command limited to ±1.5.
     /// Returns (final output, peak output after the disturbance ends, largest |integral|).
     fn run(anti_windup: bool, steps: usize) -> (f32, f32, f32) {
+        run_mirrored(1.0, anti_windup, steps)
+    }
+
+    /// [`run`] with the setpoint and the disturbance multiplied by `sign` (−1: the mirror
+    /// image, saturated at −1.5); the outputs are multiplied back, so they compare with
+    /// [`run`]'s.
+    fn run_mirrored(sign: f32, anti_windup: bool, steps: usize) -> (f32, f32, f32) {
         let mut pi = PiController::new();
         let mut naive_integral = 0.0_f32;
-        let (setpoint, limit) = (1.0_f32, 1.5_f32);
+        let (setpoint, limit) = (sign, 1.5_f32);
         let mut y = 0.0_f32;
         let mut peak = f32::MIN;
         let mut largest_integral = 0.0_f32;
@@ -195,7 +202,7 @@ mod tests {
         // the disturbance vanishes.
         for k in 0..steps {
             let t = k as f32 * OPTIONS.dt;
-            let disturbance = if t < 20.0 { -1.2 } else { 0.0 };
+            let disturbance = if t < 20.0 { -1.2 * sign } else { 0.0 };
             let error = setpoint - y;
             let u = if anti_windup {
                 pi.update(&GAINS, error, 0.0, -limit, limit, OPTIONS.dt)
@@ -211,10 +218,10 @@ mod tests {
             largest_integral = largest_integral.max(integral.abs());
             y += (u + disturbance - y) * OPTIONS.dt;
             if t > 20.0 {
-                peak = peak.max(y);
+                peak = peak.max(sign * y);
             }
         }
-        (y, peak, largest_integral)
+        (sign * y, peak, largest_integral)
     }
 
     #[test]
@@ -227,6 +234,20 @@ mod tests {
         assert!(
             naive > 5.0,
             "the naive integrator should wind up, got {naive}"
+        );
+    }
+
+    #[test]
+    fn integrator_stays_bounded_and_recovers_when_saturated_at_the_low_limit() {
+        // The mirror image of the two tests around this one: the command pinned at −1.5 must
+        // wind the integral down no further than it winds it up at +1.5.
+        let (_, _, largest) = run_mirrored(-1.0, true, 2000);
+        assert!(largest < 0.2, "integral wound down to -{largest}");
+        let (settled, peak, _) = run_mirrored(-1.0, true, 4000);
+        assert!((settled - 1.0).abs() < 0.01, "settled at -{settled}");
+        assert!(
+            peak < 1.0 + OPTIONS.max_overshoot_fraction,
+            "anti-windup overshoot: peak -{peak}"
         );
     }
 
@@ -262,6 +283,72 @@ mod tests {
         let out = pi.update(&GAINS, f32::NAN, 0.0, -1.0, 1.0, 0.1);
         assert!(out.is_finite());
         assert!(pi.integral().to_bits() == 0.0_f32.to_bits());
+    }
+
+    #[test]
+    fn a_zero_or_negative_step_leaves_the_state_unchanged_even_beyond_the_limit() {
+        // A state set beyond a (since lowered) limit is only clamped by a real step.
+        for dt in [0.0, -0.1] {
+            let mut integrator = Integrator::new();
+            integrator.reset(0.5);
+            let value = integrator.update(1.0, 0.0, -1.0, 1.0, 0.3, dt);
+            assert_eq!(value.to_bits(), 0.5_f32.to_bits(), "dt {dt}");
+        }
+        let mut integrator = Integrator::new();
+        integrator.reset(0.5);
+        assert!((integrator.update(1.0, 0.0, -1.0, 1.0, 0.3, 0.1) - 0.3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn resetting_sets_the_integral_and_a_non_finite_value_zeroes_it() {
+        let mut integrator = Integrator::new();
+        integrator.reset(0.25);
+        assert_eq!(integrator.value().to_bits(), 0.25_f32.to_bits());
+        integrator.reset(f32::NAN);
+        assert_eq!(integrator.value().to_bits(), 0.0_f32.to_bits());
+        let mut pi = PiController::new();
+        pi.reset(-0.25);
+        assert_eq!(pi.integral().to_bits(), (-0.25_f32).to_bits());
+        pi.reset(f32::INFINITY);
+        assert_eq!(pi.integral().to_bits(), 0.0_f32.to_bits());
+    }
+
+    #[test]
+    fn a_non_finite_error_holds_the_output_at_feedforward_plus_integral() {
+        // The integral keeps the output where it was; a non-finite feed-forward counts as 0.
+        let mut pi = PiController::new();
+        pi.reset(0.3);
+        let out = pi.update(&GAINS, f32::NAN, 0.2, -1.0, 1.0, 0.1);
+        assert!((out - 0.5).abs() < 1e-6, "{out}");
+        let out = pi.update(&GAINS, f32::INFINITY, f32::NAN, -1.0, 1.0, 0.1);
+        assert!((out - 0.3).abs() < 1e-6, "{out}");
+        assert_eq!(pi.integral().to_bits(), 0.3_f32.to_bits());
+        // Clamped to the output range like any other output.
+        let out = pi.update(&GAINS, f32::NAN, 0.9, -1.0, 1.0, 0.1);
+        assert_eq!(out.to_bits(), 1.0_f32.to_bits());
+    }
+
+    #[test]
+    fn gains_are_valid_only_when_finite_and_non_negative() {
+        assert!(GAINS.is_valid());
+        assert!(
+            PiGains {
+                integral: 0.0,
+                ..GAINS
+            }
+            .is_valid()
+        );
+        for bad in [-1.0, f32::NAN, f32::INFINITY] {
+            for index in 0..3 {
+                let mut gains = GAINS;
+                *[
+                    &mut gains.proportional,
+                    &mut gains.integral,
+                    &mut gains.integral_limit,
+                ][index] = bad;
+                assert!(!gains.is_valid(), "{gains:?}");
+            }
+        }
     }
 
     #[test]

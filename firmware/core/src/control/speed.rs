@@ -330,4 +330,145 @@ mod tests {
             Delivery::Full
         );
     }
+
+    #[test]
+    fn a_limited_propeller_that_delivers_the_demand_exactly_is_full() {
+        // At the limit with no gap (the demand is the limit itself) the integral is free.
+        let five = Newtons::new(5.0);
+        assert_eq!(Delivery::of(true, five, five), Delivery::Full);
+        // A non-finite thrust on either side is "nothing known", never short or over.
+        for bad in [f32::INFINITY, f32::NEG_INFINITY] {
+            assert_eq!(Delivery::of(true, Newtons::new(bad), five), Delivery::Full);
+            assert_eq!(Delivery::of(true, five, Newtons::new(bad)), Delivery::Full);
+        }
+    }
+
+    /// The loop after `steps` of 10 ms at `speed` with the setpoint 1.5 m/s, all delivered.
+    fn wound_at(speed: f32, steps: usize) -> SpeedController {
+        let mut loop_ = SpeedController::new();
+        for _ in 0..steps {
+            loop_.update(
+                &params(),
+                -2.8652,
+                MetersPerSecond::new(1.5),
+                MetersPerSecond::new(speed),
+                Delivery::Full,
+                Seconds::new(0.01),
+            );
+        }
+        loop_
+    }
+
+    #[test]
+    fn resetting_the_speed_loop_zeroes_its_integral() {
+        // 1 s at 1.0 m/s: the integral grows by 1·0.5 N per second.
+        let mut loop_ = wound_at(1.0, 100);
+        assert!(
+            (loop_.integral().get() - 0.5).abs() < 1e-3,
+            "{:?}",
+            loop_.integral()
+        );
+        loop_.reset();
+        assert_eq!(loop_.integral(), Newtons::ZERO);
+    }
+
+    #[test]
+    fn each_bad_input_alone_gives_zero_thrust_and_keeps_the_integral() {
+        let p = params();
+        let wound = wound_at(1.0, 100);
+        // [axial drag, setpoint, speed, dt]: valid, 0.5 m/s slow.
+        let good = [-2.8652, 1.5, 1.0, 0.01];
+        let run = |loop_: &mut SpeedController, v: [f32; 4]| {
+            loop_.update(
+                &p,
+                v[0],
+                MetersPerSecond::new(v[1]),
+                MetersPerSecond::new(v[2]),
+                Delivery::Full,
+                Seconds::new(v[3]),
+            )
+        };
+        assert!(run(&mut wound.clone(), good).get() > 6.0);
+        let mut cases: Vec<[f32; 4]> = Vec::new();
+        for index in 0..4 {
+            for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+                let mut v = good;
+                v[index] = bad;
+                cases.push(v);
+            }
+        }
+        for dt in [0.0, -0.01] {
+            let mut v = good;
+            v[3] = dt;
+            cases.push(v);
+        }
+        for v in cases {
+            let mut loop_ = wound;
+            let thrust = run(&mut loop_, v);
+            assert_eq!(thrust.get().to_bits(), 0.0_f32.to_bits(), "{v:?}");
+            assert_eq!(loop_, wound, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn a_speed_error_too_large_for_an_f32_holds_the_thrust_at_feedforward_plus_integral() {
+        // −3.4e38 m/s is finite, but kp·(u_ref − u) = 6.4·3.4e38 is not: the demand is the
+        // drag feed-forward 6.4467 N plus the integral 0.5 N, and the integral holds.
+        let mut loop_ = wound_at(1.0, 100);
+        let before = loop_.integral();
+        let thrust = loop_.update(
+            &params(),
+            -2.8652,
+            MetersPerSecond::new(1.5),
+            MetersPerSecond::new(-3.4e38),
+            Delivery::Full,
+            Seconds::new(0.01),
+        );
+        assert!((thrust.get() - 6.9467).abs() < 1e-3, "{thrust:?}");
+        assert_eq!(loop_.integral(), before);
+    }
+
+    #[test]
+    fn the_integral_does_not_grow_while_short_nor_shrink_while_over_from_either_sign() {
+        // A positive integral (5 s at 1.0 m/s, 0.5 m/s slow: +2.5 N) and a negative one (5 s
+        // at 2.0 m/s: −2.5 N), each then held 0.5 m/s slow with the propeller short of the
+        // demand, and 0.5 m/s fast with it over: the integral stays where it was (the hold
+        // bound is the present output, rest + I, whatever the integral's sign).
+        let p = params();
+        let cases = [(1.0, Delivery::Short), (2.0, Delivery::Over)];
+        for wound_speed in [1.0, 2.0] {
+            for (speed, last) in cases {
+                let mut loop_ = wound_at(wound_speed, 500);
+                let before = loop_.integral();
+                assert!((before.get().abs() - 2.5).abs() < 1e-3, "{before:?}");
+                for _ in 0..100 {
+                    loop_.update(
+                        &p,
+                        -2.8652,
+                        MetersPerSecond::new(1.5),
+                        MetersPerSecond::new(speed),
+                        last,
+                        Seconds::new(0.01),
+                    );
+                }
+                // (rest + I) − rest is I up to rounding.
+                let held = loop_.integral().get() - before.get();
+                assert!(
+                    held.abs() < 1e-5,
+                    "{wound_speed} m/s, {last:?}: moved {held}"
+                );
+                // Delivered in full, the same error moves it by 0.5 N per second.
+                loop_.update(
+                    &p,
+                    -2.8652,
+                    MetersPerSecond::new(1.5),
+                    MetersPerSecond::new(speed),
+                    Delivery::Full,
+                    Seconds::new(0.01),
+                );
+                let moved = loop_.integral().get() - before.get();
+                assert!((moved.abs() - 0.005).abs() < 1e-5, "{last:?}: {moved}");
+            }
+        }
+    }
 }

@@ -83,12 +83,14 @@ fn the_reference_dives_at_the_pitch_limited_rate_and_brakes_onto_the_setpoint() 
     let p = params(false);
     assert!((p.max_rate(MetersPerSecond::new(1.5)) - 0.30782).abs() < 1e-4);
     let mut loop_ = DepthController::new();
+    assert_eq!(loop_.reference(), None);
     let (mut z, mut z_rate) = (10.0_f32, 0.0_f32);
     let mut arrived = None;
     let mut cruise_pitch = 0.0_f32;
     for k in 1..=3000 {
         let out = step(&mut loop_, &p, 15.0, at(z, z_rate), &level(1.5));
         let reference = out.reference.get();
+        assert_eq!(loop_.reference(), Some(out.reference), "step {k}");
         let rate = (reference - z) / DT.get();
         assert!((-1e-6..=0.30782 + 1e-3).contains(&rate), "step {k}: {rate}");
         // The acceleration limit holds until the step that lands on the setpoint.
@@ -142,6 +144,52 @@ fn deeper_setpoint_gives_nose_down_pitch_command_and_positive_plane() {
         "{first:?}"
     );
     assert!(first.plane.get() > 0.0);
+    // That integral step alone, to 1 %.
+    let (rate_integral, _) = loop_.integrals();
+    assert!(
+        (rate_integral.get() / -6.69e-7 - 1.0).abs() < 0.01,
+        "{rate_integral:?}"
+    );
+}
+
+#[test]
+fn the_commanded_depth_rate_is_capped_at_what_the_pitch_limit_can_give() {
+    // 5 m from the setpoint, held there: the reference runs ahead and k_z·(z_r − z) grows
+    // past u·sin θmax, where ż_c stops: 1.5·sin 20° = 0.51303 m/s down, or up for a
+    // shallower setpoint; at 0.5 m/s the speed is floored at 0.75 m/s: 0.25652 m/s.
+    let p = params(false);
+    for (speed, setpoint, cap) in [
+        (1.5, 10.0, 0.51303),
+        (1.5, 0.0, -0.51303),
+        (0.5, 10.0, 0.25652),
+    ] {
+        let mut loop_ = DepthController::new();
+        let mut out = DepthOutput::default();
+        for _ in 0..2000 {
+            out = step(&mut loop_, &p, setpoint, at(5.0, 0.0), &level(speed));
+        }
+        let rate = out.depth_rate_command.get();
+        assert!(
+            (rate - cap).abs() < 1e-5,
+            "{speed} m/s to {setpoint} m: {rate}"
+        );
+    }
+}
+
+#[test]
+fn the_depth_loop_restarts_its_reference_and_integrals_when_reset() {
+    let p = params(false);
+    let mut loop_ = DepthController::new();
+    for _ in 0..500 {
+        step(&mut loop_, &p, 10.0, at(5.0, 0.0), &level(1.5));
+    }
+    assert!(loop_.reference().is_some_and(|r| r.get() > 5.5));
+    assert!(loop_.integrals().1.get() != 0.0);
+    loop_.reset();
+    assert_eq!(loop_, DepthController::new());
+    // Re-engaged at 20 m, the reference starts there, not where it was.
+    let out = step(&mut loop_, &p, 20.0, at(20.0, 0.0), &level(1.5));
+    assert_eq!(out.reference, Meters::new(20.0));
 }
 
 #[test]
@@ -157,6 +205,10 @@ fn plane_gains_scale_with_inverse_speed_squared_between_floor_and_cap() {
     assert!((at(3.0) - 0.25).abs() < 1e-6);
     assert!((at(6.0) - 0.25).abs() < 1e-6);
     assert!((at(0.0) - 4.0).abs() < 1e-6);
+    // No speed known (non-finite): the cap, as at rest.
+    for bad in [f32::INFINITY, f32::NAN] {
+        assert!((at(bad) - 4.0).abs() < 1e-6, "{bad}");
+    }
     // The depth-rate stage divides by u floored where the schedule caps: 1.5/√4 = 0.75 m/s.
     assert!((p.speed_floor() - 0.75).abs() < 1e-6);
 }
@@ -192,8 +244,9 @@ fn integrators_stay_bounded_while_saturated() {
 /// Vertical-plane REMUS model: I_y q̇ = M_uuδs u² δs − W·BG·θ − 5 q, ż = −u·θ + w_b, with
 /// I_y = 3.45 + 4.88 = 8.33 kg·m² (Prestero), W·BG = 299 N·0.0196 m = 5.86 N·m,
 /// M_uuδs = −12.9651 kg/rad, u = 1.5 m/s and a buoyancy drift w_b (m/s, negative = up).
-/// The loop sees the true depth and depth rate. Returns (final depth, largest depth).
-fn depth_step(target: f32, drift: f32, seconds: usize) -> (f32, f32) {
+/// The loop sees the true depth and depth rate. Returns (final depth, largest depth, final
+/// integrals).
+fn depth_step(target: f32, drift: f32, seconds: usize) -> (f32, f32, (Radians, Radians)) {
     let p = params(false);
     let mut loop_ = DepthController::new();
     let (u, dt) = (1.5_f32, DT.get());
@@ -213,13 +266,13 @@ fn depth_step(target: f32, drift: f32, seconds: usize) -> (f32, f32) {
         z += z_rate * dt;
         deepest = deepest.max(z);
     }
-    (z, deepest)
+    (z, deepest, loop_.integrals())
 }
 
 #[test]
 fn depth_step_settles_within_40_s_without_overshoot() {
     // The 5 m reference takes 22.4 s (above); the vehicle follows it within centimetres.
-    let (z, deepest) = depth_step(5.0, 0.0, 40);
+    let (z, deepest, _) = depth_step(5.0, 0.0, 40);
     assert!((z - 5.0).abs() < OPTIONS.settled, "z = {z}");
     assert!(
         deepest - 5.0 < OPTIONS.overshoot,
@@ -232,8 +285,13 @@ fn depth_step_settles_within_40_s_without_overshoot() {
 fn depth_rate_integral_removes_a_buoyancy_drift() {
     // 2 cm/s of rise from positive buoyancy needs a pitch of -0.02/1.5 = -0.0133 rad, which
     // only the integral can hold at zero depth error.
-    let (z, _) = depth_step(5.0, -0.02, 100);
+    let (z, _, (rate, inner)) = depth_step(5.0, -0.02, 100);
     assert!((z - 5.0).abs() < OPTIONS.drift_settled, "z = {z}");
+    // Settled, the depth-rate integral is the pitch command: θ = asin(−0.02/1.5) =
+    // −0.013334 rad; the inner integral the plane that holds it against W·BG·θ:
+    // nose-up demand 5.86·θ/(12.9651·1.5²) = −2.6786e-3 rad.
+    assert!((rate.get() + 0.013334).abs() < 2e-4, "{rate:?}");
+    assert!((inner.get() + 2.6786e-3).abs() < 2e-4, "{inner:?}");
 }
 
 #[test]
@@ -261,4 +319,104 @@ fn non_finite_input_never_reaches_the_state() {
         assert_eq!(out, DepthOutput::default());
     }
     assert_eq!(loop_, DepthController::new());
+}
+
+/// Inner-loop tuning with no gain equal to 1, so that each product is seen.
+fn inner_params() -> DepthParams {
+    DepthParams {
+        pitch_gain: 2.0,
+        pitch_rate_gain: 0.5,
+        pitch_integral_gain: 0.4,
+        ..params(false)
+    }
+}
+
+#[test]
+fn the_pitch_loop_is_a_scheduled_pd_plus_integral_with_the_plane_bias() {
+    // u = 1.0 m/s: s = (1.5/1.0)² = 2.25. θc = 0, θ = 2° nose up (e = −0.0349066 rad),
+    // q = 0.01 rad/s, bias +0.02 rad of plane: the nose-up demand is
+    // n = 2.25·(2·(−0.0349066) − 0.5·0.01) − 0.02 = −0.1883297 plus one integral step
+    // 2.25·0.4·(−0.0349066)·0.01 = −3.14159e-4, so δs = −n = +0.1886439 rad.
+    let p = inner_params();
+    let mut loop_ = DepthController::new();
+    let state = PitchState {
+        pitch: Radians::from_degrees(2.0),
+        pitch_rate: RadiansPerSecond::new(0.01),
+        speed: MetersPerSecond::new(1.0),
+    };
+    let out = loop_.pitch_update(
+        &p,
+        Radians::ZERO,
+        &state,
+        Radians::new(0.02),
+        PLANE_LIMIT,
+        DT,
+    );
+    assert!((out.schedule - 2.25).abs() < 1e-6, "{out:?}");
+    assert_eq!(out.pitch_command, Radians::ZERO);
+    assert!((out.plane.get() - 0.188_643_9).abs() < 1e-6, "{out:?}");
+    let (_, inner) = loop_.integrals();
+    assert!((inner.get() + 3.141_59e-4).abs() < 1e-8, "{inner:?}");
+    // The mirror image (nose down, pitching down, bias −0.02): n = +0.1883297, and the
+    // integral step +3.14159e-4 brings the integral back to 0, so δs = −0.1883297 rad.
+    let mirrored = PitchState {
+        pitch: Radians::from_degrees(-2.0),
+        pitch_rate: RadiansPerSecond::new(-0.01),
+        ..state
+    };
+    let out = loop_.pitch_update(
+        &p,
+        Radians::ZERO,
+        &mirrored,
+        Radians::new(-0.02),
+        PLANE_LIMIT,
+        DT,
+    );
+    assert!((out.plane.get() + 0.188_329_7).abs() < 1e-6, "{out:?}");
+    assert!(loop_.integrals().1.get().abs() < 1e-9);
+}
+
+#[test]
+fn each_bad_input_to_the_pitch_loop_alone_gives_zero_plane_and_keeps_the_state() {
+    let p = inner_params();
+    let mut wound = DepthController::new();
+    for _ in 0..100 {
+        step(&mut wound, &p, 10.0, at(5.0, 0.0), &level(1.5));
+    }
+    // [θc, θ, q, u, bias, limit, dt]: valid, 5° of pitch error.
+    let good = [0.0873, 0.0, 0.0, 1.5, 0.0, PLANE_LIMIT.get(), 0.01];
+    let run = |loop_: &mut DepthController, v: [f32; 7]| {
+        let state = PitchState {
+            pitch: Radians::new(v[1]),
+            pitch_rate: RadiansPerSecond::new(v[2]),
+            speed: MetersPerSecond::new(v[3]),
+        };
+        loop_.pitch_update(
+            &p,
+            Radians::new(v[0]),
+            &state,
+            Radians::new(v[4]),
+            Radians::new(v[5]),
+            Seconds::new(v[6]),
+        )
+    };
+    assert!(run(&mut wound.clone(), good).plane.get() < -0.1);
+    let mut cases: Vec<[f32; 7]> = Vec::new();
+    for index in 0..7 {
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let mut v = good;
+            v[index] = bad;
+            cases.push(v);
+        }
+    }
+    for dt in [0.0, -0.01] {
+        let mut v = good;
+        v[6] = dt;
+        cases.push(v);
+    }
+    for v in cases {
+        let mut loop_ = wound;
+        assert_eq!(run(&mut loop_, v), DepthOutput::default(), "{v:?}");
+        assert_eq!(loop_, wound, "{v:?}");
+    }
 }

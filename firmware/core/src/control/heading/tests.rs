@@ -445,6 +445,78 @@ fn each_bad_input_alone_gives_zero_rudder_and_keeps_the_state() {
 }
 
 #[test]
+fn the_rudder_is_eq_13_on_the_error_and_the_normalized_rate_error_plus_the_integral() {
+    // REMUS at 1.5 m/s (gains of the cross-current test: c1 = -16.4061, c2 = -4.84276,
+    // l/V = 0.886667 s), the reference sitting 0.5° (8.72665e-3 rad) to port of the heading
+    // and the vehicle turning at r = 0.02 rad/s: δr = c1·ψe + c2·(l/V)·(0 − r) =
+    // -0.143168 + 0.085877 = -0.0572918 rad. The integral adds c1·ψe·(V/l)/λi·dt =
+    // -0.143168/(0.886667·30)·0.02 = -1.07647e-4 rad. Mirrored, all of it changes sign.
+    let c = remus();
+    for sign in [1.0_f32, -1.0] {
+        for (lengths, integral) in [(0.0, 0.0), (30.0, -1.076_47e-4)] {
+            let p = HeadingParams {
+                integral_lengths: lengths,
+                ..params()
+            };
+            let mut controller = HeadingController::new();
+            controller.reset(Radians::from_degrees(sign * 0.5));
+            let out = controller.update(
+                &p,
+                &c,
+                Radians::from_degrees(sign * 0.5),
+                Radians::ZERO,
+                RadiansPerSecond::new(sign * 0.02),
+                MetersPerSecond::new(1.5),
+                c.rudder_limit,
+                Seconds::new(0.02),
+            );
+            assert_eq!(out.reference_rate, RadiansPerSecond::ZERO);
+            let expected = sign * (-0.057_291_8 + integral);
+            assert!(
+                (out.rudder.get() - expected).abs() < 1e-6,
+                "{sign}, λi = {lengths}: {out:?}"
+            );
+            let stored = controller.integral().get();
+            assert!(
+                (stored - sign * integral).abs() < 1e-9,
+                "{sign}, λi = {lengths}: ∫ = {stored}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_reference_starts_at_the_heading_and_a_non_finite_reset_clears_it() {
+    let p = params();
+    let c = remus();
+    let mut controller = HeadingController::new();
+    assert_eq!(controller.reference(), None);
+    // Not yet engaged: the reference starts at the heading seen (20°), and then turns toward
+    // the setpoint (30°).
+    let out = controller.update(
+        &p,
+        &c,
+        Radians::from_degrees(30.0),
+        Radians::from_degrees(20.0),
+        RadiansPerSecond::ZERO,
+        MetersPerSecond::new(1.5),
+        c.rudder_limit,
+        Seconds::new(0.02),
+    );
+    let reference = out.reference.to_degrees();
+    assert!(reference > 20.0 && reference < 20.01, "{reference}");
+    assert_eq!(controller.reference(), Some(out.reference));
+    controller.reset(Radians::from_degrees(190.0));
+    let wrapped = controller.reference().map(Radians::to_degrees);
+    assert!(
+        wrapped.is_some_and(|r| (r + 170.0).abs() < 1e-3),
+        "{wrapped:?}"
+    );
+    controller.reset(Radians::new(f32::NAN));
+    assert_eq!(controller.reference(), None);
+}
+
+#[test]
 fn large_error_saturates_at_the_rudder_limit() {
     let p = params();
     let c = remus();

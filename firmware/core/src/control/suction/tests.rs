@@ -39,6 +39,18 @@ fn the_seed_table_validates() {
 }
 
 #[test]
+fn every_table_error_says_what_is_wrong() {
+    for (error, words) in [
+        (SuctionTableError::NonFinite, "not finite"),
+        (SuctionTableError::NotIncreasing, "do not increase"),
+        (SuctionTableError::NonPositive, "not > 0"),
+    ] {
+        let text = format!("{error}");
+        assert!(text.contains(words), "{error:?}: {text:?}");
+    }
+}
+
+#[test]
 fn grid_point_is_the_table_value_minus_deep() {
     // d = 0.7466 m, u = 1.0 m/s: Z' = -1.97823e-3 - (-1.75782e-3) = -2.2041e-4,
     // M' = -1.06988e-3 - (-9.54306e-4) = -1.15574e-4.
@@ -69,6 +81,24 @@ fn lookup_is_clamped_at_the_edges() {
         assert!(z.abs() < OPTIONS.coefficient && m.abs() < OPTIONS.coefficient);
     }
     assert_eq!(SEED_004_TABLE_2.suction(f32::NAN, 1.0), (0.0, 0.0));
+}
+
+#[test]
+fn a_non_finite_depth_or_speed_alone_gives_no_suction() {
+    // Each alone, next to a valid value that has suction (the first row, 1.3 m/s).
+    assert!(SEED_004_TABLE_2.suction(0.7466, 1.3).0.abs() > 1e-4);
+    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        assert_eq!(
+            SEED_004_TABLE_2.suction(bad, 1.3),
+            (0.0, 0.0),
+            "depth {bad}"
+        );
+        assert_eq!(
+            SEED_004_TABLE_2.suction(0.7466, bad),
+            (0.0, 0.0),
+            "speed {bad}"
+        );
+    }
 }
 
 #[test]
@@ -113,6 +143,28 @@ fn scaling_maps_vehicle_depth_to_table_depth() {
     let a = half.suction(0.3733, 1.0);
     let b = SEED_004_TABLE_2.suction(0.7466, 1.0);
     assert!((a.0 - b.0).abs() < OPTIONS.coefficient);
+    // And at 0.3983 m the second row (0.7966 m), which differs from the first.
+    let a = half.suction(0.3983, 1.0);
+    let b = SEED_004_TABLE_2.suction(0.7966, 1.0);
+    assert!((a.0 - b.0).abs() < OPTIONS.coefficient && (a.1 - b.1).abs() < OPTIONS.coefficient);
+    // Z'(0.7966) − Z'(deep) = -1.85913e-3 + 1.75782e-3 = -1.0131e-4.
+    assert!((a.0 + 1.0131e-4).abs() < OPTIONS.coefficient, "{a:?}");
+}
+
+#[test]
+fn froude_scaling_maps_vehicle_speed_to_table_speed() {
+    // A hull a quarter of the BB2's length (√4 = 2) at 0.65 m/s looks up 1.3 m/s, ahead or
+    // astern: Z'(0.7966, 1.3) − Z'(deep) = -1.92149e-3 + 1.75782e-3 = -1.6367e-4 and
+    // M' = -1.03217e-3 + 9.54306e-4 = -7.7864e-5.
+    let quarter = SuctionTable {
+        speed_scale: 2.0,
+        ..SEED_004_TABLE_2
+    };
+    for speed in [0.65, -0.65] {
+        let (z, m) = quarter.suction(0.7966, speed);
+        assert!((z + 1.6367e-4).abs() < OPTIONS.coefficient, "{speed}: {z}");
+        assert!((m + 7.7864e-5).abs() < OPTIONS.coefficient, "{speed}: {m}");
+    }
 }
 
 #[test]
@@ -126,6 +178,28 @@ fn singular_derivatives_give_no_bias() {
     let bias = suction_bias(
         &SEED_004_TABLE_2,
         &singular,
+        KilogramsPerCubicMeter::new(1025.0),
+        Meters::new(0.7466),
+        MetersPerSecond::new(1.0),
+    );
+    assert_eq!(bias, SuctionBias::default());
+}
+
+#[test]
+fn a_bias_too_large_for_an_f32_is_no_bias() {
+    // A finite determinant (−1) but an α numerator that overflows: −Z_uuδs·ΔM with
+    // Z_uuδs = 3e38 and ΔM/u² = -3.31736 is 1e39. The plane part alone (ΔM/det = 3.317 rad)
+    // would be finite; neither half of a failed solve is applied.
+    let overflowing = PlaneDerivatives {
+        plane_heave: 3e38,
+        plane_pitch: 1.0,
+        body_heave: 1.0,
+        body_pitch: 0.0,
+    };
+    assert_eq!(overflowing.determinant().to_bits(), (-1.0_f32).to_bits());
+    let bias = suction_bias(
+        &SEED_004_TABLE_2,
+        &overflowing,
         KilogramsPerCubicMeter::new(1025.0),
         Meters::new(0.7466),
         MetersPerSecond::new(1.0),
