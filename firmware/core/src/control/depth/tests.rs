@@ -420,3 +420,34 @@ fn each_bad_input_to_the_pitch_loop_alone_gives_zero_plane_and_keeps_the_state()
         assert_eq!(loop_, wound, "{v:?}");
     }
 }
+
+#[test]
+fn a_reference_that_overflows_an_f32_is_not_kept() {
+    // Absurd but finite numbers: 3e38 m up, rising at the largest reference rate
+    // (1·1e38·sin 20° = 3.42e37 m/s) for 3 s. The profile's step (−1.03e38 m) is finite,
+    // the new reference (−4.03e38 m) is not: the loop keeps no reference rather than an
+    // infinite one, and starts again from the depth it sees.
+    let p = DepthParams {
+        max_depth_rate: MetersPerSecond::new(1e38),
+        depth_rate_fraction: 1.0,
+        ..params(false)
+    };
+    let mut loop_ = DepthController::new();
+    let fast = PitchState {
+        pitch: Radians::ZERO,
+        pitch_rate: RadiansPerSecond::ZERO,
+        speed: MetersPerSecond::new(1e38),
+    };
+    let out = loop_.update(
+        &p,
+        &planes(),
+        KilogramsPerCubicMeter::new(1026.0),
+        Meters::new(10.0),
+        &at(-3e38, -3.42e37),
+        &fast,
+        PLANE_LIMIT,
+        Seconds::new(3.0),
+    );
+    assert!(!out.reference.is_finite(), "{out:?}");
+    assert_eq!(loop_.reference(), None);
+}
