@@ -80,3 +80,63 @@ fn tightest(geometry: &TailGeometry) -> (f32, f32) {
             )
         })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actuation::slew::SurfaceLimits;
+
+    fn limits(deflection_deg: f32, rate: f32) -> SurfaceLimits {
+        SurfaceLimits {
+            max_deflection: Radians::from_degrees(deflection_deg),
+            max_rate: RadiansPerSecond::new(rate),
+        }
+    }
+
+    fn close(a: f32, b: f32) -> bool {
+        (a - b).abs() <= 1e-5 * b.abs()
+    }
+
+    #[test]
+    fn an_x_tail_gives_pitch_and_yaw_the_fin_limits_over_cos_45() {
+        // X tail: a pitch or yaw demand moves every fin by cos 45° of it, so the fins reach
+        // their Δ (13.6°) and Ω (1 rad/s) at Δ/cos 45° and Ω/cos 45° of virtual demand; a
+        // roll demand moves every fin by all of it.
+        let tail = TailGeometry::x_tail(limits(13.6, 1.0), 3.63);
+        let probed = VirtualLimits::probe(&Allocator::new(&tail).unwrap());
+        let delta = Radians::from_degrees(13.6).get();
+        let sqrt2 = core::f32::consts::SQRT_2;
+        for (axis, share) in [(Axis::Roll, 1.0), (Axis::Pitch, sqrt2), (Axis::Yaw, sqrt2)] {
+            let (deflection, rate) = probed.axis(axis);
+            assert!(
+                close(deflection.get(), delta * share),
+                "{axis:?} {probed:?}"
+            );
+            assert!(close(rate.get(), share), "{axis:?} {probed:?}");
+        }
+    }
+
+    #[test]
+    fn an_axis_whose_scaled_rate_overflows_falls_back_to_the_tightest_fin() {
+        // Fin rates so large that Ω/cos 45° is no f32 (+∞): pitch and yaw take the tightest
+        // fin's Δ and Ω as they are (fin 0: 10°, 3e38 rad/s), finite; roll (share 1) scales.
+        let mut tail = TailGeometry::x_tail(limits(13.6, 3.2e38), 3.63);
+        tail.fins[0].limits = limits(10.0, 3.0e38);
+        let probed = VirtualLimits::probe(&Allocator::new(&tail).unwrap());
+        for axis in [Axis::Pitch, Axis::Yaw] {
+            let (deflection, rate) = probed.axis(axis);
+            assert_eq!(
+                deflection,
+                Radians::from_degrees(10.0),
+                "{axis:?} {probed:?}"
+            );
+            assert_eq!(rate, RadiansPerSecond::new(3.0e38), "{axis:?} {probed:?}");
+        }
+        let (deflection, rate) = probed.axis(Axis::Roll);
+        assert!(
+            close(deflection.get(), Radians::from_degrees(10.0).get()),
+            "{probed:?}"
+        );
+        assert!(rate.is_finite(), "{probed:?}");
+    }
+}
