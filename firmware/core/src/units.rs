@@ -237,5 +237,12 @@ mod tests {
     #[test]
     fn rpm_is_revolutions_per_minute() {
         assert!((Rpm::new(120.0).revolutions_per_second() - 2.0).abs() < 1e-7);
+        assert!((Rpm::from_revolutions_per_second(2.5).get() - 150.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn milliseconds_are_thousandths_of_a_second() {
+        assert!((Seconds::from_millis(20.0).get() - 0.02).abs() < 1e-9);
+        assert!((Seconds::from_millis(1500.0).get() - 1.5).abs() < 1e-7);
     }
 }
