@@ -98,7 +98,10 @@ fn yaw_with_free_roll(
 
 #[cfg(test)]
 mod tests {
+    use super::super::{TailGeometry, geometry};
     use super::*;
+    use crate::actuation::slew::SurfaceLimits;
+    use crate::units::{Radians, RadiansPerSecond};
     use core::cell::Cell;
 
     /// `largest_fraction` on the interval [0, `boundary`]: the result and the number of
@@ -131,5 +134,46 @@ mod tests {
             "{result}"
         );
         assert_eq!(calls, 3 + 20);
+    }
+
+    fn limits(delta: f32) -> SurfaceLimits {
+        SurfaceLimits::new(Radians::new(delta), RadiansPerSecond::new(1.0)).unwrap()
+    }
+
+    fn reachable_set(geometry: &TailGeometry) -> Zonotope<FULL_FACES> {
+        Zonotope::full(
+            &geometry::effectiveness(geometry),
+            &geometry::max_deflections(geometry),
+        )
+    }
+
+    #[test]
+    fn a_pitch_beyond_a_symmetric_tail_is_settled_without_bisecting() {
+        // Pitch alone binds on the cruciform (the planes' Δ = 0.35) and the X tail
+        // (0.35·√2 = 0.494975): its reach from neutral is the fraction, the programme accepts
+        // it and refuses one resolution step more, so three checks settle α (not 3 + 20),
+        // for either sign of pitch and with roll and yaw wanted too.
+        let tails = [
+            (TailGeometry::cruciform(limits(0.35), 50.0), 0.35),
+            (TailGeometry::x_tail(limits(0.35), 50.0), 0.494_975),
+        ];
+        for (geometry, capacity) in tails {
+            let full = reachable_set(&geometry);
+            for pitch in [-1.0, 1.0] {
+                let known = full.reach(&Vector3::zeros(), &axes(0.0, pitch, 0.0));
+                assert!((known - capacity).abs() < 1e-6, "{pitch}: {known}");
+                let calls = Cell::new(0_u32);
+                let alpha = largest_fraction(known, |alpha| {
+                    calls.set(calls.get() + 1);
+                    yaw_with_free_roll(&full, 0.1, alpha * pitch, 0.05).is_some()
+                });
+                assert_eq!((alpha, calls.get()), (known, 3), "{pitch}");
+                let (reached, saturated) = prioritised(&full, &axes(0.1, pitch, 0.05));
+                assert!(saturated);
+                // The very fraction the fast path settled (bit for bit), not a bisection's.
+                let reached = component(&reached, Axis::Pitch);
+                assert_eq!(reached.to_bits(), (known * pitch).to_bits());
+            }
+        }
     }
 }

@@ -447,3 +447,39 @@ fn sail_planes_keep_their_share_where_a_tail_face_is_all_but_parallel_to_pitch()
     let achieved = [a.achieved.roll, a.achieved.pitch, a.achieved.yaw];
     assert_angles(&achieved, &[0.0, 0.1, 0.35]);
 }
+
+#[test]
+fn a_demand_the_surfaces_make_at_their_limits_is_met_and_not_flagged() {
+    // Every corner of the reachable set: each surface hard over one way or the other. The
+    // demand is on the boundary (only round-off away from it), and reachable: met exactly.
+    for allocator in [cruciform(), x_tail(), with_sail(0.5)] {
+        for corner in 0..32_u32 {
+            let mut surfaces = [Radians::ZERO; MAX_SURFACES];
+            for (index, surface) in surfaces.iter_mut().enumerate() {
+                let delta = allocator
+                    .geometry()
+                    .limits(index)
+                    .map_or(0.0, |l| l.max_deflection.get());
+                let sign = if corner & (1 << index) == 0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                *surface = Radians::new(sign * delta);
+            }
+            let wanted = allocator.achieved(&surfaces);
+            let a = allocate(
+                &allocator,
+                wanted.roll.get(),
+                wanted.pitch.get(),
+                wanted.yaw.get(),
+            );
+            assert!(!a.saturated, "{wanted:?}: {a:?}");
+            let achieved = [a.achieved.roll, a.achieved.pitch, a.achieved.yaw];
+            assert_angles(
+                &achieved,
+                &[wanted.roll.get(), wanted.pitch.get(), wanted.yaw.get()],
+            );
+        }
+    }
+}

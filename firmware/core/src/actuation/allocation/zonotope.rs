@@ -179,3 +179,60 @@ impl<const N: usize> Zonotope<N> {
         Some((low, high))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::TailGeometry;
+    use super::super::geometry::{self, axes};
+    use super::*;
+    use crate::actuation::slew::SurfaceLimits;
+    use crate::units::{Radians, RadiansPerSecond};
+
+    #[test]
+    fn a_move_along_a_face_is_not_stopped_by_its_round_off_tilt() {
+        // The port plane 10 µrad off 270°: the lateral pair's yaw face tilts 5 µrad toward
+        // pitch. From a point on that face (yaw 0.35: both rudders hard over) with pitch
+        // 0.1, a move along pitch runs along the face and the planes' Δ = 0.35 stops it after
+        // 0.25 more: s = 0.25/3 for a direction of length 3, either way along pitch.
+        let limits = SurfaceLimits::new(Radians::new(0.35), RadiansPerSecond::new(1.0)).unwrap();
+        let mut tail = TailGeometry::cruciform(limits, 50.0);
+        tail.fins[3].angle = Radians::new(3.0 * core::f32::consts::FRAC_PI_2 + 1e-5);
+        let zonotope = Zonotope::tail(
+            &geometry::effectiveness(&tail),
+            &geometry::max_deflections(&tail),
+        );
+        let face = zonotope
+            .faces
+            .iter()
+            .find(|f| f.normal.z.abs() > 0.99)
+            .unwrap();
+        let tilt = face.normal.y;
+        assert!((1e-6..1e-5).contains(&tilt.abs()), "{face:?}");
+        for sign in [tilt.signum(), -tilt.signum()] {
+            let pitch = axes(0.0, sign, 0.0);
+            let along_face = pitch - face.normal * face.normal.dot(&pitch);
+            let from = face.normal * face.support + along_face * 0.1;
+            let s = zonotope.reach(&from, &(pitch * 3.0));
+            assert!((s - 0.25 / 3.0).abs() < 1e-4, "{sign}: {s}");
+        }
+    }
+
+    #[test]
+    fn a_move_from_inside_stops_where_it_meets_the_first_face_either_way() {
+        // Cruciform, Δ = 0.35: from pitch 0.1 along pitch (length 3) the planes' limit is
+        // 0.25 ahead and 0.45 behind: s = 0.25/3 and 0.45/3; a move too short to get there
+        // is not stopped (s = 1).
+        let limits = SurfaceLimits::new(Radians::new(0.35), RadiansPerSecond::new(1.0)).unwrap();
+        let tail = TailGeometry::cruciform(limits, 50.0);
+        let zonotope = Zonotope::tail(
+            &geometry::effectiveness(&tail),
+            &geometry::max_deflections(&tail),
+        );
+        let from = axes(0.0, 0.1, 0.0);
+        let cases = [(3.0, 0.25 / 3.0), (-3.0, 0.45 / 3.0), (0.2, 1.0)];
+        for (pitch, expected) in cases {
+            let s = zonotope.reach(&from, &axes(0.0, pitch, 0.0));
+            assert!((s - expected).abs() < 1e-5, "{pitch}: {s}");
+        }
+    }
+}
