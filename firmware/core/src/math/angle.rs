@@ -11,12 +11,11 @@ use core::f32::consts::PI;
 #[inline]
 pub fn wrap_pi(angle: f32) -> f32 {
     let two_pi = 2.0 * PI;
+    // The IEEE remainder is exact and |remainder| <= two_pi / 2 = PI (2·PI is exact): only
+    // −π itself needs moving, onto +π.
     let mut wrapped = libm::remainderf(angle, two_pi);
     if wrapped <= -PI {
         wrapped += two_pi;
-    }
-    if wrapped > PI {
-        wrapped -= two_pi;
     }
     wrapped
 }
@@ -26,24 +25,41 @@ pub fn wrap_pi(angle: f32) -> f32 {
 /// remainder is taken.
 #[inline]
 pub fn wrap_pi_f64(angle: f64) -> f64 {
+    use core::f64::consts::PI;
+    let near = one_turn_f64(angle);
+    if near > -PI && near <= PI {
+        near
+    } else {
+        remainder_f64(angle)
+    }
+}
+
+/// `angle` moved by one turn toward (−π, π]; it may still lie outside (then
+/// [`wrap_pi_f64`] takes the remainder instead, which gives the same value where this one
+/// lands inside).
+#[inline]
+fn one_turn_f64(angle: f64) -> f64 {
     use core::f64::consts::{PI, TAU};
-    let mut wrapped = if angle > PI {
+    if angle > PI {
         angle - TAU
     } else if angle <= -PI {
         angle + TAU
     } else {
         angle
-    };
-    if !(wrapped > -PI && wrapped <= PI) {
-        wrapped = libm::remainder(angle, TAU);
-        if wrapped <= -PI {
-            wrapped += TAU;
-        }
-        if wrapped > PI {
-            wrapped -= TAU;
-        }
     }
-    wrapped
+}
+
+/// `angle` wrapped to (−π, π] by the IEEE remainder (exact, and |remainder| <= TAU / 2 = PI:
+/// only −π itself needs moving, onto +π).
+#[inline]
+fn remainder_f64(angle: f64) -> f64 {
+    use core::f64::consts::{PI, TAU};
+    let wrapped = libm::remainder(angle, TAU);
+    if wrapped <= -PI {
+        wrapped + TAU
+    } else {
+        wrapped
+    }
 }
 
 #[cfg(test)]
