@@ -101,4 +101,19 @@ mod tests {
         assert!(wrap_pi_f64(f64::NAN).is_nan());
         assert!(wrap_pi(f32::NAN).is_nan());
     }
+
+    #[test]
+    #[allow(clippy::float_cmp)] // the odd multiples of π are exact in f64, and so is +π
+    fn a_half_turn_several_turns_away_is_plus_pi_and_far_negative_angles_come_in() {
+        use core::f64::consts::PI as PI64;
+        // −3π is one turn short of −π (the one-turn step lands on −π exactly), ±7π need the
+        // remainder, which gives −π for 7π: each is the half turn, counted as +π.
+        for turns in [-3.0, 7.0, -7.0] {
+            assert_eq!(wrap_pi_f64(turns * PI64), PI64, "{turns}π");
+        }
+        // Far below −π, as far above it (1e6 in the table above).
+        let got = wrap_pi_f64(-1e6);
+        let expected = -1e6 + 159_155.0 * 2.0 * PI64;
+        assert!((got - expected).abs() < 1e-9, "{got} vs {expected}");
+    }
 }
