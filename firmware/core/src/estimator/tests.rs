@@ -267,3 +267,58 @@ fn reset_restarts_at_the_sample_with_no_bias() {
     assert!((s.heading.get() - 1.0).abs() < 1e-7 && (s.depth.get() - 7.0).abs() < 1e-7);
     assert!(s.gyro_bias.get().abs() < 1e-9 && s.depth_rate.get().abs() < 1e-9);
 }
+
+#[test]
+#[allow(clippy::float_cmp)] // a refused step leaves the value bit for bit
+fn a_low_pass_refuses_a_negative_time_constant_and_a_negative_dt() {
+    // τ = −1 s or dt = −10 ms would give a pole above 1 (τ/(τ + dt) = 1.0101): the filter
+    // would step away from its input. The step is refused and the value held.
+    let mut filter = LowPass::new(1.0);
+    assert_eq!(filter.update(2.0, -1.0, 0.01), 1.0);
+    assert_eq!(filter.update(2.0, 0.5, -0.01), 1.0);
+    assert_eq!(filter.update(2.0, 0.5, 0.0), 1.0);
+    // The same filter then steps normally: 1 − p = 0.01/0.51 of the way.
+    let stepped = filter.update(2.0, 0.5, 0.01);
+    assert!((stepped - (1.0 + 0.01 / 0.51)).abs() < 1e-6, "{stepped}");
+}
+
+#[test]
+fn an_observer_refuses_a_non_positive_dt_and_a_non_finite_bound() {
+    // With dt = 0 the prediction is the last estimate and the innovation would still be
+    // added: a repeated sample at the same instant would move the estimate. A non-finite
+    // bound would leave the correction unbounded.
+    let gains = ObserverGains {
+        value: 0.5,
+        correction: 0.1,
+    };
+    let mut observer = AidedObserver::new();
+    observer.reset(1.0);
+    let before = observer;
+    for dt in [0.0, -0.01] {
+        observer.update(2.0, 0.0, gains, 1.0, false, dt);
+        assert_eq!(observer, before, "dt {dt}");
+    }
+    for bound in [f32::INFINITY, f32::NAN] {
+        observer.update(2.0, 0.0, gains, bound, false, 0.01);
+        assert_eq!(observer, before, "bound {bound}");
+    }
+    // A usable step moves it: half the innovation (gain max(0.5, 1/2)).
+    assert!((observer.update(2.0, 0.0, gains, 1.0, false, 0.01) - 1.5).abs() < 1e-6);
+}
+
+#[test]
+fn an_observer_step_that_overflows_keeps_the_last_estimate() {
+    // From −3e38 a measurement of +3e38 is an innovation of 6e38, beyond f32: the value
+    // would become +inf while the correction, clamped to its bound, stays finite. The
+    // whole step is refused.
+    let gains = ObserverGains {
+        value: 0.5,
+        correction: 0.1,
+    };
+    let mut observer = AidedObserver::new();
+    observer.reset(-3.0e38);
+    let before = observer;
+    let value = observer.update(3.0e38, 0.0, gains, 1.0, false, 0.01);
+    assert_eq!(value.to_bits(), (-3.0e38_f32).to_bits(), "{value}");
+    assert_eq!(observer, before);
+}
