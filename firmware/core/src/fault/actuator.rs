@@ -187,6 +187,25 @@ mod tests {
     }
 
     #[test]
+    fn a_fin_or_shaft_off_by_exactly_its_tolerance_is_within_it() {
+        // "More than the tolerance" trips; the tolerance itself does not (0 − x is exact).
+        let tolerance = check().surface_tolerance.get();
+        let mut monitor = monitor();
+        let at_the_limit = sample(tolerance, 1000.0);
+        let command = commanded(0.0, 1000.0);
+        assert_eq!(
+            ticks_to_trip(&mut monitor, &at_the_limit, &command, 500),
+            None
+        );
+        let rpm_tolerance = check().rpm_tolerance.get();
+        let command = commanded(0.0, rpm_tolerance);
+        assert_eq!(
+            ticks_to_trip(&mut monitor, &sample(0.0, 0.0), &command, 1000),
+            None
+        );
+    }
+
+    #[test]
     fn surfaces_the_tail_lacks_are_not_checked() {
         let mut monitor = monitor();
         let mut measured = sample(0.0, 1000.0);
