@@ -307,6 +307,15 @@ fn suction_feedforward_can_be_switched_off() {
     assert!(on.suction.plane.get().abs() > 1e-4, "{:?}", on.suction);
     // With no depth error the difference in plane is exactly the bias (no saturation).
     assert!(((on.plane.get() - off.plane.get()) - on.suction.plane.get()).abs() < 1e-3);
+    // And the pitch bias (the angle of attack that cancels the suction, −2.3e-4 rad here) is
+    // added to the pitch command.
+    let alpha = on.suction.pitch.get();
+    assert!(alpha.abs() > 1e-4, "{:?}", on.suction);
+    let added = on.pitch_command.get() - off.pitch_command.get();
+    assert!(
+        (added - alpha).abs() < 1e-6,
+        "{added} for a bias of {alpha}"
+    );
 }
 
 #[test]
