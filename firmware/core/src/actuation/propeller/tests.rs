@@ -306,3 +306,48 @@ proptest! {
         );
     }
 }
+
+#[test]
+fn a_stopped_propeller_is_in_the_forward_quadrant_with_the_forward_locked_force() {
+    // At n = 0 the forward polynomials give the locked-propeller force and torque, also
+    // where the astern ones do not meet them (astern Kt3 0.3 instead of 0.1):
+    // k·Kt3·ua² = 36.9 × (−0.1) × 1.35² = −6.725025 N and
+    // −ρD³·Kq3·ua² = −1025 × 0.008 × (−0.01) × 1.8225 = 0.149445 N·m.
+    let mut p = params();
+    p.kt_astern.c2 = 0.3;
+    let speed = MetersPerSecond::new(1.5);
+    assert_eq!(Quadrant::of(Rpm::ZERO), Quadrant::Forward);
+    assert!(close(
+        thrust(&p, Rpm::ZERO, speed).get(),
+        -6.725_025,
+        OPTIONS.hand
+    ));
+    assert!(close(
+        torque(&p, Rpm::ZERO, speed).get(),
+        0.149_445,
+        OPTIONS.hand
+    ));
+    let command = PropellerInverter::new().drive(&p, Rpm::ZERO, speed, Seconds::new(0.02));
+    assert_eq!(command.quadrant, Quadrant::Forward);
+    assert!(close(command.thrust.get(), -6.725_025, OPTIONS.hand));
+}
+
+#[test]
+fn astern_thrust_and_torque_match_hand_computed_point() {
+    // −800 rpm: n = −13.3333 rev/s, m = nD = −2.666667; u = 1 m/s: ua = 0.9.
+    // (nD)²·Kt = 0.30 × 7.111111 − 0.25 × (−2.666667) × 0.9 + 0.10 × 0.81 = 2.814444
+    // T = −k × 2.814444 = −36.9 × 2.814444 = −103.8489 N (pushing astern)
+    // (nD)²·Kq = 0.04 × 7.111111 − 0.03 × (−2.666667) × 0.9 + 0.01 × 0.81 = 0.364544
+    // K_p = +ρD³ × 0.364544 = 8.2 × 0.364544 = 2.989264 N·m (the reaction reverses)
+    let (rpm, speed) = (Rpm::new(-800.0), MetersPerSecond::new(1.0));
+    assert!(close(
+        thrust(&params(), rpm, speed).get(),
+        -103.848_9,
+        OPTIONS.hand
+    ));
+    assert!(close(
+        torque(&params(), rpm, speed).get(),
+        2.989_264,
+        OPTIONS.hand
+    ));
+}

@@ -94,3 +94,13 @@ fn validate_rejects_each_kind_of_bad_parameter() {
         assert_eq!(p.validate(), Err(expected));
     }
 }
+
+#[test]
+fn a_zero_diameter_or_water_density_is_out_of_range() {
+    let mut p = params();
+    p.diameter = Meters::ZERO;
+    assert_eq!(p.validate(), Err(PropellerError::OutOfRange));
+    let mut p = params();
+    p.water_density = KilogramsPerCubicMeter::new(0.0);
+    assert_eq!(p.validate(), Err(PropellerError::OutOfRange));
+}
