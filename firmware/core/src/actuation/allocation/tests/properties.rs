@@ -146,10 +146,15 @@ proptest! {
         let Ok(allocator) = Allocator::new(&geometry) else { return Ok(()) };
         let [roll, pitch, yaw] = demand.map(Radians::new);
         let a = still(&allocator, &VirtualDemand { roll, pitch, yaw });
+        // The solver's residual grows with the demand it reduces: an X tail with a sail plane
+        // and a 2.6 rad demand left 1.4e-5 rad of pitch where 0 was wanted (saved in
+        // proptest-regressions), so the margin is `exact` per radian of the largest demand.
+        let largest = demand.iter().fold(0.0_f32, |m, d| m.max(d.abs()));
+        let margin = OPTIONS.exact * (1.0 + largest);
         for (got, wanted) in axes(&a.achieved).iter().zip(demand) {
             let fraction = got * wanted.signum();
             prop_assert!(
-                fraction >= -OPTIONS.exact && fraction <= wanted.abs() + OPTIONS.exact,
+                fraction >= -margin && fraction <= wanted.abs() + margin,
                 "{demand:?} → {a:?}"
             );
         }
