@@ -338,7 +338,6 @@ pub fn generic_torpedo() -> Config {
         },
         heading: HeadingParams {
             speed_floor: MetersPerSecond::new(2.0),
-            max_turn_rate: RadiansPerSecond::from_degrees(15.0),
             ..remus.heading
         },
         depth: DepthParams {

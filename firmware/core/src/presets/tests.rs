@@ -228,3 +228,87 @@ fn scaled_suction_table_uses_diameter_and_froude_ratios() {
     assert!(close(t.speed_scale, 1.69608));
     assert!((t.reference_length.get() - 1.33).abs() < 1e-6);
 }
+
+#[test]
+#[allow(clippy::float_cmp)] // preset values are written, not computed, or the same expression
+fn the_plausibility_ranges_allow_two_turns_of_heading_and_twice_the_rated_rpm() {
+    for config in [remus100(), mun_explorer(), generic_torpedo()] {
+        let sensors = config.sensors;
+        assert_eq!(sensors.max_heading.get(), 4.0 * core::f32::consts::PI);
+        assert_eq!(
+            sensors.max_rpm.get(),
+            2.0 * config.vehicle.propeller.shaft.max_rpm.get()
+        );
+        assert_eq!(sensors.max_rate.get(), 5.0);
+    }
+    // The torpedo flies at 20 kn (10.3 m/s): its speed range is wider than the others' 10.
+    assert_eq!(generic_torpedo().sensors.max_speed.get(), 15.0);
+    assert_eq!(remus100().sensors.max_speed.get(), 10.0);
+}
+
+#[test]
+#[allow(clippy::float_cmp)] // preset values are written, not computed, or the same expression
+fn remus_heave_and_pitch_derivatives_mirror_sway_and_yaw_with_a_destabilising_munk_moment() {
+    // Axial symmetry of seed 002 Table A.1: Z_uuδs = −Y_uuδr, M_uuδs = N_uuδr, Z_uw = Y_uv,
+    // M_uw = −N_uv. The body's pitch moment per heave velocity is the Munk moment: nose-up
+    // for a downward velocity, destabilising (M_uw > 0, as N_uv < 0 is in yaw).
+    let h = REMUS100_HORIZONTAL_PLANE;
+    let planes = remus100().vehicle.planes;
+    assert_eq!(planes.plane_heave, -h.y_uu_rudder);
+    assert_eq!(planes.plane_pitch, h.n_uu_rudder);
+    assert_eq!(planes.body_heave, h.y_uv);
+    assert_eq!(planes.body_pitch, -h.n_uv);
+    assert!(planes.body_pitch > 0.0 && planes.body_heave < 0.0);
+    assert!(planes.plane_heave < 0.0 && planes.plane_pitch < 0.0);
+}
+
+#[test]
+#[allow(clippy::float_cmp)] // preset values are written, not computed, or the same expression
+fn the_generic_torpedo_is_seed_000_table_2s_vehicle_at_20_knots() {
+    // l = 18.5 ft = 5.6388 m, R/l = 5, 20 kn = 10.2889 m/s.
+    let config = generic_torpedo();
+    let vehicle = config.vehicle;
+    let length = vehicle.length.get();
+    assert!(close(length, 5.6388));
+    assert!(close(vehicle.turning_radius.get(), 5.0 * length));
+    let top_speed = vehicle.envelope.max_speed.get();
+    assert!(close(top_speed, 10.2889), "{top_speed}");
+    // Table 2's nondimensional coefficients with ½ρA = ½·1025·2.4 ft² = 114.27 kg/m and
+    // ½ρAl = 644.4 kg: Z_uuδs = Y'δr·½ρA, M_uuδs = N'δr·½ρAl, Z_uw = Y'β·½ρA, M_uw = N'β·½ρAl.
+    let propeller = vehicle.propeller;
+    let half_rho_area = 0.5 * propeller.water_density.get() * 2.4 * 0.3048 * 0.3048;
+    assert!(close(half_rho_area, 114.27), "{half_rho_area}");
+    let half_rho_area_length = half_rho_area * length;
+    let planes = vehicle.planes;
+    let coefficient = |value: f32, scale: f32| value / scale;
+    assert!((coefficient(planes.plane_heave, half_rho_area) - -0.27).abs() < 1e-3);
+    assert!((coefficient(planes.plane_pitch, half_rho_area_length) - -0.13).abs() < 1e-3);
+    assert!((coefficient(planes.body_heave, half_rho_area) - -2.0).abs() < 1e-3);
+    assert!((coefficient(planes.body_pitch, half_rho_area_length) - 0.6).abs() < 1e-3);
+    // The REMUS propeller shape at D = 0.35 m: at the REMUS self-propulsion advance ratio
+    // J = 0.6632, 20 kn needs n = V(1 − w)/(J·D) = 2511 rpm, within the shaft's 2600 rpm.
+    let rpm =
+        top_speed * (1.0 - propeller.wake_fraction) / (0.6632 * propeller.diameter.get()) * 60.0;
+    assert!((rpm - 2511.0).abs() < 1.0, "{rpm} rpm");
+    let shaft = propeller.shaft;
+    assert_eq!(shaft.max_rpm.get(), 2600.0);
+    assert_eq!(shaft.max_astern_rpm.get(), 2600.0);
+    assert_eq!(shaft.max_rate.get(), 2600.0);
+}
+
+#[test]
+#[allow(clippy::float_cmp)] // preset values are written, not computed, or the same expression
+fn the_generic_torpedo_flies_its_own_speed_range_and_diameter() {
+    // Its own, not the REMUS values it otherwise inherits: the heading law's speed floor, the
+    // depth loop's reference speed, the suction table of its 0.533 m hull.
+    let torpedo = generic_torpedo();
+    let remus = remus100();
+    assert_eq!(torpedo.heading.speed_floor.get(), 2.0);
+    assert_eq!(torpedo.depth.reference_speed.get(), 10.0);
+    assert_eq!(
+        torpedo.depth.suction,
+        scaled_suction_table(torpedo.vehicle.length.get(), 0.533)
+    );
+    assert_ne!(torpedo.depth.suction, remus.depth.suction);
+    assert_eq!(torpedo.heading.gain_scale, remus.heading.gain_scale);
+}
