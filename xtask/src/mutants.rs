@@ -64,8 +64,14 @@ pub const SCORE_FILE: &str = "docs/mutation-score.md";
 /// `cargo xtask mutants --all`, which records a new base.
 const CI_MUTANT_BUDGET: usize = 25;
 
-/// A test run that takes longer than this under a mutant is a timeout (an infinite loop).
-const TIMEOUT_SECONDS: &str = "300";
+/// Under the CI stage (no baseline run to time), a test run that takes longer than this under
+/// a mutant is a timeout (an infinite loop). The other runs time the unmutated tests first and
+/// let cargo-mutants set the timeout from that (five times the baseline, at least 20 s): an
+/// auv-core mutant that loops then costs 20 s instead of 300.
+const CI_TIMEOUT_SECONDS: &str = "300";
+
+/// The property tests' seed under the mutants (any fixed value: the same cases each run).
+const PROPTEST_SEED: &str = "20261224";
 
 /// The command line.
 pub const USAGE: &str = "cargo xtask mutants [--all | --package NAME | --host | --file PATH...]";
@@ -223,7 +229,7 @@ fn run_one(
     }
     // The CI stage runs after the test stage: the unmutated tree is known to pass.
     let baseline: &[&str] = if matches!(selection, Selection::Diff(_)) {
-        &["--baseline", "skip"]
+        &["--baseline", "skip", "--timeout", CI_TIMEOUT_SECONDS]
     } else {
         &[]
     };
@@ -231,11 +237,16 @@ fn run_one(
     let run_arguments = arguments.clone();
     let sh = repo.shell()?;
     let _target = sh.push_env("CARGO_TARGET_DIR", repo.target_dir()?);
+    // Every mutant's property tests draw the cases the baseline drew (and passed), and a
+    // failure is not saved into the scratch tree: a saved case that the unmutated code also
+    // fails would make every later mutant "caught" by that one test.
+    let _seed = sh.push_env("PROPTEST_RNG_SEED", PROPTEST_SEED);
+    let _persistence = sh.push_env("PROPTEST_DISABLE_FAILURE_PERSISTENCE", "1");
     // The outcome is read from cargo-mutants' lists, not its exit status (which is non-zero
     // for missed mutants and timeouts alike).
     cmd!(
         sh,
-        "{tool} mutants {run_arguments...} {baseline...} --jobs 1 --timeout {TIMEOUT_SECONDS} --output {output}"
+        "{tool} mutants {run_arguments...} {baseline...} --jobs 1 --output {output}"
     )
     .ignore_status()
     .run()
@@ -249,6 +260,14 @@ fn run_one(
         );
     }
     if whole {
+        // A run stopped part-way (interrupted, killed) leaves lists of what it got to: that is
+        // no score of the whole crate.
+        complete(&score, listed).with_context(|| {
+            format!(
+                "no score written for {name}; its lists are in {}",
+                lists.display()
+            )
+        })?;
         score.excluded = list(repo, tool, &arguments, false)?.saturating_sub(listed);
     }
     let elapsed = started.elapsed();
@@ -418,6 +437,15 @@ fn read_score(dir: &Path) -> Score {
     }
 }
 
+/// Fails unless every one of the `listed` mutants has an outcome in `score`.
+fn complete(score: &Score, listed: usize) -> Result<()> {
+    let tested = score.caught + score.missed + score.unviable + score.timeouts;
+    if tested < listed {
+        bail!("cargo-mutants stopped after {tested} of {listed} mutants");
+    }
+    Ok(())
+}
+
 fn head(repo: &Repo) -> Result<String> {
     let sh = repo.shell()?;
     Ok(cmd!(sh, "git rev-parse HEAD").quiet().read()?)
@@ -456,18 +484,32 @@ fn write_score(repo: &Repo, row: &str, score: &Score, seconds: u64, commit: &str
     Ok(())
 }
 
-/// `text` with the table row whose first cell is `row` replaced by `line` (or `line` added
-/// after the table's last row).
+/// `text` with the score table's row whose first cell is `row` replaced by `line` (or
+/// `line` added after that table's last row). The score table is the file's first table; the
+/// tables after it (the base moves, by change) are left alone.
 fn replace_row(text: &str, row: &str, line: &str) -> String {
     let prefix = format!("| {row} |");
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
-    if let Some(existing) = lines.iter_mut().find(|l| l.starts_with(&prefix)) {
+    let start = lines.iter().position(|l| l.starts_with('|'));
+    let end = start.map(|start| {
+        lines
+            .iter()
+            .skip(start)
+            .position(|l| !l.starts_with('|'))
+            .map_or(lines.len(), |rows| start + rows)
+    });
+    let table = start.zip(end).map_or(0..0, |(start, end)| start..end);
+    if let Some(existing) = lines
+        .get_mut(table.clone())
+        .and_then(|rows| rows.iter_mut().find(|l| l.starts_with(&prefix)))
+    {
         line.clone_into(existing);
     } else {
-        let at = lines
-            .iter()
-            .rposition(|l| l.starts_with('|'))
-            .map_or(lines.len(), |index| index + 1);
+        let at = if table.is_empty() {
+            lines.len()
+        } else {
+            table.end
+        };
         lines.insert(at, line.to_owned());
     }
     let mut out = lines.join("\n");
@@ -538,6 +580,44 @@ mod tests {
         assert!(
             replace_row(SCORE_HEADER, "auv-bus", "| auv-bus | 1 |").ends_with("| auv-bus | 1 |\n")
         );
+        assert_eq!(replace_row("# T\n", "a", "| a | 1 |"), "# T\n| a | 1 |\n");
+    }
+
+    #[test]
+    fn a_row_goes_into_the_score_table_not_a_later_one() {
+        // The score is the first table; the base moves' tables follow it.
+        let text = "| code | n |\n|---|---|\n| a | 1 |\n\ntext\n\n| change | m |\n|---|---|\n\
+                    | b | 2 |\n";
+        assert_eq!(
+            replace_row(text, "c", "| c | 3 |"),
+            "| code | n |\n|---|---|\n| a | 1 |\n| c | 3 |\n\ntext\n\n| change | m |\n\
+             |---|---|\n| b | 2 |\n"
+        );
+        // A later table's row of the same name is not the score's.
+        assert_eq!(
+            replace_row(text, "b", "| b | 4 |"),
+            "| code | n |\n|---|---|\n| a | 1 |\n| b | 4 |\n\ntext\n\n| change | m |\n\
+             |---|---|\n| b | 2 |\n"
+        );
+    }
+
+    #[test]
+    fn a_run_stopped_part_way_is_no_score() {
+        let part = Score {
+            caught: 354,
+            missed: 25,
+            unviable: 40,
+            ..Score::default()
+        };
+        let error = complete(&part, 2438).unwrap_err().to_string();
+        assert_eq!(error, "cargo-mutants stopped after 419 of 2438 mutants");
+        assert!(complete(&part, 419).is_ok());
+        let with_timeouts = Score {
+            timeouts: 1,
+            ..part
+        };
+        assert!(complete(&with_timeouts, 420).is_ok());
+        assert!(complete(&with_timeouts, 421).is_err());
     }
 
     #[test]
