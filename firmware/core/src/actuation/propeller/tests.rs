@@ -351,3 +351,25 @@ fn astern_thrust_and_torque_match_hand_computed_point() {
         OPTIONS.hand
     ));
 }
+
+#[test]
+fn a_demand_met_only_in_the_limit_just_astern_of_zero_rpm_is_flagged_limited() {
+    // Exact numbers: D = 0.25, ρ = 1024, w_t = t_p = 0: k = 64; u = 1.5 = ua. With astern
+    // Kt3 = 0.25, −36 N = −k·Kt3·ua² is the astern thrust as n → 0⁻, which no n < 0 reaches
+    // (the astern quadratic's other root, m = 0.375/0.3, is ahead), and no forward rpm brakes
+    // that hard (κ < 0). So no rpm gives it: not met, flagged.
+    let mut p = params();
+    p.diameter = Meters::new(0.25);
+    p.water_density = KilogramsPerCubicMeter::new(1024.0);
+    p.wake_fraction = 0.0;
+    p.thrust_deduction = 0.0;
+    p.kt_astern.c2 = 0.25;
+    let command = PropellerInverter::new().update(
+        &p,
+        Newtons::new(-36.0),
+        MetersPerSecond::new(1.5),
+        Seconds::new(0.02),
+    );
+    assert!(command.limited, "{command:?}");
+    assert!((command.thrust.get() + 36.0).abs() > 1.0, "{command:?}");
+}
