@@ -373,3 +373,31 @@ fn a_demand_met_only_in_the_limit_just_astern_of_zero_rpm_is_flagged_limited() {
     assert!(command.limited, "{command:?}");
     assert!((command.thrust.get() + 36.0).abs() > 1.0, "{command:?}");
 }
+
+#[test]
+fn in_the_saddle_the_root_nearer_the_last_rpm_wins_even_from_between_them() {
+    // The roots of −8 N at 1.5 m/s are 28.216 and 275.534 rpm (see above); from 135 rpm the
+    // low root is the nearer (106.8 rpm away against 140.5).
+    let command = invert_once(-8.0, 1.5, 135.0);
+    assert!(close(command.rpm.get(), 28.216, 1e-3), "{command:?}");
+}
+
+#[test]
+fn moving_astern_a_demand_between_the_quadrants_takes_the_nearer_astern_fold() {
+    // u = −1 m/s, ua = −0.9, forward Kt3 = +0.2: forward rotation gives at least
+    // k·0.2·ua² = 5.978 N (at n = 0), astern rotation at most, at its vertex
+    // m = −Kt2·ua/(2Kt1) = −0.375 (−112.5 rpm), −k·ua²·(Kt3 − Kt2²/(4Kt1)) = −1.432238 N.
+    // 0 N is reached by neither; the astern fold misses it by less.
+    let mut p = params();
+    p.kt_forward.c2 = 0.2;
+    let command = PropellerInverter::new().update(
+        &p,
+        Newtons::ZERO,
+        MetersPerSecond::new(-1.0),
+        Seconds::new(0.02),
+    );
+    assert!(command.limited, "{command:?}");
+    assert_eq!(command.quadrant, Quadrant::Astern);
+    assert!(close(command.rpm.get(), -112.5, 1e-4), "{command:?}");
+    assert!(close(command.thrust.get(), -1.432_238, 1e-4), "{command:?}");
+}
