@@ -336,6 +336,80 @@ mod tests {
     }
 
     #[test]
+    fn remus_stability_index_and_centres_at_1_5_m_s_by_seed_002_eqs_3_1_to_3_5() {
+        // Table A.1 at U = 1.5 m/s, x_G = 0.02 m: Y_v = −63.5571, Y_r = 17.16105,
+        // N_v = −12.55845, N_r = −14.70285, m U = 45.75; m x_G U − N_r = 15.61785,
+        // m U − Y_r = 28.58895. C = 63.5571·15.61785 − 12.55845·28.58895 = 633.592,
+        // x_r = 15.61785/28.58895 = 0.546290, x_AC = N_v/Y_v = 0.197593, x_r/x_AC = 2.76472.
+        let i = REMUS100_HORIZONTAL_PLANE
+            .stability_index(1.5, 0.02)
+            .expect("index");
+        let close = |value: f32, expected: f32| (value - expected).abs() <= 1e-4 * expected;
+        assert!(close(i.index, 633.592), "{i:?}");
+        assert!(close(i.rotation_centre, 0.546_290), "{i:?}");
+        assert!(close(i.aerodynamic_centre, 0.197_593), "{i:?}");
+        assert!(close(i.ratio(), 2.764_72), "{}", i.ratio());
+        // Moving the centre of gravity forward moves the centre of rotation forward, and
+        // with it the margin: x_G = 0 gives C = 575.438 and x_r/x_AC = 2.60274.
+        let level = REMUS100_HORIZONTAL_PLANE
+            .stability_index(1.5, 0.0)
+            .expect("index");
+        assert!(close(level.index, 575.438), "{level:?}");
+        assert!(close(level.ratio(), 2.602_74), "{}", level.ratio());
+    }
+
+    #[test]
+    fn no_sway_force_or_a_sway_balance_of_zero_gives_no_index() {
+        // Y_v = 0 (no x_AC) or m U = Y_r (no x_r), each on its own.
+        let no_sway = HorizontalPlaneCoefficients {
+            y_uv: 0.0,
+            ..REMUS100_HORIZONTAL_PLANE
+        };
+        assert_eq!(no_sway.stability_index(1.5, 0.0), None);
+        let balanced = HorizontalPlaneCoefficients {
+            y_ur: REMUS100_HORIZONTAL_PLANE.mass,
+            ..REMUS100_HORIZONTAL_PLANE
+        };
+        assert_eq!(balanced.stability_index(1.5, 0.0), None);
+        assert!(
+            REMUS100_HORIZONTAL_PLANE
+                .stability_index(1.5, 0.0)
+                .is_some()
+        );
+    }
+
+    #[test]
+    fn a_rudder_of_no_force_or_the_wrong_sign_has_no_critical_scale() {
+        // α = √(A_crit/A_rud): no real scale when A_rud is 0 (∞) or of the sign opposite to
+        // A_crit (negative ratio), each on its own.
+        let rudder = RudderContribution {
+            x: -0.6312,
+            force_per_velocity: -REMUS100_HORIZONTAL_PLANE.y_uu_rudder,
+        };
+        let body = REMUS100_HORIZONTAL_PLANE.without(&rudder);
+        assert!(body.critical_rudder(&rudder, 0.0).is_some());
+        let none = RudderContribution {
+            force_per_velocity: 0.0,
+            ..rudder
+        };
+        assert_eq!(body.critical_rudder(&none, 0.0), None);
+        let reversed = RudderContribution {
+            force_per_velocity: REMUS100_HORIZONTAL_PLANE.y_uu_rudder,
+            ..rudder
+        };
+        assert_eq!(body.critical_rudder(&reversed, 0.0), None);
+    }
+
+    #[test]
+    fn a_coefficient_of_exactly_0_or_1_is_dynamically_stable() {
+        // Seed 003: negative unstable, 0 to 1 dynamically stable, above 1 statically too.
+        assert_eq!(Stability::of(0.0), Some(Stability::DynamicallyStable));
+        assert_eq!(Stability::of(1.0), Some(Stability::DynamicallyStable));
+        assert_eq!(Stability::of(-1e-6), Some(Stability::Unstable));
+        assert_eq!(Stability::of(1.000_001), Some(Stability::StaticallyStable));
+    }
+
+    #[test]
     fn a_zero_divisor_or_a_non_finite_coefficient_gives_none() {
         let zero = PlaneCoefficients {
             moment_per_rate: 0.0,

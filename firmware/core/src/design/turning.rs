@@ -258,6 +258,48 @@ mod tests {
     }
 
     #[test]
+    fn each_zero_divisor_alone_gives_no_transfer_function() {
+        for zeroed in [
+            YawCoefficients {
+                n_rudder: 0.0,
+                ..TABLE_2
+            },
+            YawCoefficients {
+                transverse_mass: 0.0,
+                ..TABLE_2
+            },
+            YawCoefficients {
+                yaw_inertia: 0.0,
+                ..TABLE_2
+            },
+            YawCoefficients {
+                y_rudder: 0.0,
+                ..TABLE_2
+            },
+        ] {
+            assert_eq!(zeroed.transfer_function(), None, "{zeroed:?}");
+        }
+    }
+
+    #[test]
+    fn a_double_lateral_zero_is_real_and_a_complex_pair_is_none() {
+        let tf = TABLE_2.transfer_function().expect("real poles");
+        // S² + 2S + 1 = (S + 1)²: one real zero, twice.
+        let double = YawTransferFunction {
+            lateral_c: 2.0,
+            lateral_d: 1.0,
+            ..tf
+        };
+        assert_eq!(double.lateral_zeros(), Some((-1.0, -1.0)));
+        // S² + 2S + 2: −1 ± i.
+        let complex = YawTransferFunction {
+            lateral_d: 2.0,
+            ..double
+        };
+        assert_eq!(complex.lateral_zeros(), None);
+    }
+
+    #[test]
     fn complex_poles_are_rejected() {
         let oscillatory = YawCoefficients {
             n_sideslip: -5.0,
