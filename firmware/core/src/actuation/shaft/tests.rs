@@ -171,3 +171,18 @@ fn contains_and_clamp_agree_on_the_range_ends() {
     assert!(!limits.contains(Rpm::new(f32::NAN)));
     assert_eq!(limits.clamp(Rpm::new(f32::NAN)), Rpm::ZERO);
 }
+
+#[test]
+fn a_command_of_exactly_either_end_of_the_range_is_reached_unlimited() {
+    for (from, end) in [(995.0, 1000.0), (-595.0, -600.0)] {
+        let mut limiter = at(from);
+        let step = limiter.update(Rpm::new(end), &limits(), DT);
+        assert_eq!(
+            step,
+            ShaftStep {
+                rpm: Rpm::new(end),
+                limited: false
+            }
+        );
+    }
+}
