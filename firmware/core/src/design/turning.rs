@@ -300,6 +300,23 @@ mod tests {
     }
 
     #[test]
+    fn a_repeated_real_pole_is_a_transfer_function() {
+        // A1 = −Y'β/m'_T − N'r/I'zz = 2, A2 = (N'r Y'β − N'β Y'ψ̇)/(m'_T I'zz) = 1:
+        // S² + 2S + 1 = (S + 1)², so a1 = ε = 1 (the edge of the real-pole model).
+        let repeated = YawCoefficients {
+            n_yaw_rate: 0.0,
+            n_sideslip: -1.0,
+            y_yaw_rate: 1.0,
+            y_sideslip: -2.0,
+            transverse_mass: 1.0,
+            yaw_inertia: 1.0,
+            ..TABLE_2
+        };
+        let tf = repeated.transfer_function().expect("a repeated real pole");
+        assert_eq!((tf.fast_pole, tf.stability), (1.0, 1.0));
+    }
+
+    #[test]
     fn complex_poles_are_rejected() {
         let oscillatory = YawCoefficients {
             n_sideslip: -5.0,

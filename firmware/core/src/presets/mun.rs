@@ -137,7 +137,6 @@ pub fn mun_explorer() -> Config {
             pitch_gain: 3.0,
             pitch_rate_gain: 8.0,
             pitch_integral_gain: 0.5,
-            reference_speed: MetersPerSecond::new(1.5),
             schedule_floor: 0.36,
             suction: scaled_suction_table(length, 0.7),
             ..remus.depth

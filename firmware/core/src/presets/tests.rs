@@ -312,3 +312,42 @@ fn the_generic_torpedo_flies_its_own_speed_range_and_diameter() {
     assert_ne!(torpedo.depth.suction, remus.depth.suction);
     assert_eq!(torpedo.heading.gain_scale, remus.heading.gain_scale);
 }
+
+#[test]
+#[allow(clippy::float_cmp)] // preset values are written, not computed
+fn mun_explorer_tuning_is_its_own_where_its_comments_say() {
+    // Three times REMUS's time scales: compass averaged over 3 s, gyro low-passed at 0.5 s;
+    // a depth reference that changes rate by at most 0.01 m/s²; the gain schedule's floor
+    // and the suction table of its 0.7 m hull.
+    let mun = mun_explorer();
+    assert_eq!(mun.estimator.heading_time_constant.get(), 3.0);
+    assert_eq!(mun.estimator.rate_time_constant.get(), 0.5);
+    assert_eq!(
+        mun.estimator.speed_time_constant,
+        REMUS100_ESTIMATOR.speed_time_constant
+    );
+    assert_eq!(mun.depth.max_depth_acceleration.get(), 0.01);
+    assert_eq!(mun.depth.schedule_floor, 0.36);
+    assert_eq!(
+        mun.depth.suction,
+        scaled_suction_table(mun.vehicle.length.get(), 0.7)
+    );
+    assert_eq!(mun.depth.reference_speed, remus100().depth.reference_speed);
+}
+
+#[test]
+#[allow(clippy::float_cmp)] // the table's entries are written, not computed
+fn seed_004_table_2_is_suction_everywhere_and_reads_as_printed() {
+    // Every heave force and pitch moment near the surface pulls up and pitches the bow down
+    // (negative Z' and M' in the seed's axes), including the entry read without its
+    // printed minus sign (d = 1.1466 m, u = 1.9 m/s: −9.089 22×10⁻⁴).
+    let table = SEED_004_TABLE_2;
+    for row in table.heave.iter().chain(table.pitch.iter()) {
+        assert!(row.iter().all(|&value| value < 0.0), "{row:?}");
+    }
+    assert_eq!(table.heave[0][0], -1.978_23e-3);
+    assert_eq!(table.pitch[4][3], -9.089_22e-4);
+    // Deep: the same at every speed.
+    assert!(table.heave[6].iter().all(|&z| z == table.heave[6][0]));
+    assert!(table.pitch[6].iter().all(|&m| m == table.pitch[6][0]));
+}
