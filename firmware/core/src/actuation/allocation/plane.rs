@@ -162,3 +162,43 @@ fn largest_x(all: &[HalfPlane], t: f32) -> f32 {
         .min_by(|x, y| violation(*x).total_cmp(&violation(*y)))
         .map_or(0.0, |x| crate::math::clamp(x, 0.0, 1.0))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plane(a: f32, b: f32, c: f32) -> HalfPlane {
+        HalfPlane { a, b, c }
+    }
+
+    #[test]
+    fn a_plane_with_a_non_finite_coefficient_bounds_nothing() {
+        // Its (a, b) has no unit length: it becomes 0·x + 0·t ≤ c and, with c ≥ 0, holds.
+        let free = Some(Solution { t: 1.0, x: 1.0 });
+        assert_eq!(solve(&[plane(f32::INFINITY, 0.0, 1.0)]), free);
+        assert_eq!(solve(&[plane(0.0, f32::INFINITY, 1.0)]), free);
+        assert_eq!(solve(&[]), free);
+    }
+
+    #[test]
+    fn a_plane_of_no_extent_holds_when_its_bound_is_zero_and_fails_when_negative() {
+        assert_eq!(
+            solve(&[plane(0.0, 0.0, 0.0)]),
+            Some(Solution { t: 1.0, x: 1.0 })
+        );
+        assert_eq!(solve(&[plane(0.0, 0.0, -1.0)]), None);
+    }
+
+    #[test]
+    fn the_largest_x_is_taken_when_x_has_room_whatever_the_planes_order() {
+        // 0.2 ≤ x ≤ 0.8 for every t: t = 1 and x = 0.8, with the lower bound listed first.
+        let planes = [plane(-1.0, 0.0, -0.2), plane(1.0, 0.0, 0.8)];
+        let solution = solve(&planes).expect("feasible");
+        assert!((solution.t - 1.0).abs() < 1e-6, "{solution:?}");
+        assert!((solution.x - 0.8).abs() < 1e-6, "{solution:?}");
+        // t·1 ≤ 0.5 + x·0 with x ≤ 0.3: t = 0.5 and x = 0.3.
+        let planes = [plane(0.0, 1.0, 0.5), plane(1.0, 0.0, 0.3)];
+        let solution = solve(&planes).expect("feasible");
+        assert!((solution.t - 0.5).abs() < 1e-6 && (solution.x - 0.3).abs() < 1e-6);
+    }
+}
