@@ -322,3 +322,123 @@ fn an_observer_step_that_overflows_keeps_the_last_estimate() {
     assert_eq!(value.to_bits(), (-3.0e38_f32).to_bits(), "{value}");
     assert_eq!(observer, before);
 }
+
+#[test]
+fn an_estimate_is_finite_only_when_every_field_is() {
+    let mut e = Estimator::new();
+    e.update(&params(), &level(0.1, 0.01, 5.0), DT);
+    let good = e.estimate().expect("initialized");
+    assert!(good.is_finite());
+    let bad = NavEstimate {
+        gyro_bias: RadiansPerSecond::new(f32::NAN),
+        ..good
+    };
+    assert!(!bad.is_finite());
+}
+
+#[test]
+fn the_estimator_is_initialized_by_its_first_good_sample_with_a_good_dt_only() {
+    let mut e = Estimator::new();
+    assert!(!e.is_initialized());
+    for bad in [f32::NAN, -0.01, 0.0] {
+        e.update(&params(), &level(0.1, 0.01, 5.0), Seconds::new(bad));
+        assert!(!e.is_initialized() && e.estimate().is_none(), "dt = {bad}");
+    }
+    e.update(&params(), &level(f32::NAN, 0.01, 5.0), DT);
+    assert!(!e.is_initialized());
+    e.update(&params(), &level(0.1, 0.01, 5.0), DT);
+    assert!(e.is_initialized() && e.estimate().is_some());
+}
+
+#[test]
+fn a_skip_of_a_bad_duration_changes_nothing() {
+    let start = |e: &mut Estimator| {
+        e.update(&params(), &level(0.0, 0.1, 5.0), DT);
+        e.update(&params(), &level(0.001, 0.1, 5.0), DT);
+    };
+    let mut plain = Estimator::new();
+    start(&mut plain);
+    plain.update(&params(), &level(0.002, 0.1, 5.0), DT);
+    for bad in [-0.01, f32::INFINITY, f32::NAN, 0.0] {
+        let mut skipped = Estimator::new();
+        start(&mut skipped);
+        skipped.skip(Seconds::new(bad));
+        skipped.update(&params(), &level(0.002, 0.1, 5.0), DT);
+        assert_eq!(skipped, plain, "skip({bad})");
+    }
+}
+
+/// ψ̂ after one 0.1 s step at pitch `pitch` and body yaw rate 0.1 rad/s from a still start
+/// at heading 0, with the compass still reading 0.
+fn heading_after_a_turn_at_pitch(pitch: f32) -> f32 {
+    let pitched = |yaw_rate: f32| NavSample {
+        pitch: Radians::new(pitch),
+        ..level(0.0, yaw_rate, 5.0)
+    };
+    let mut e = Estimator::new();
+    e.update(&params(), &pitched(0.0), DT);
+    e.update(&params(), &pitched(0.1), Seconds::new(0.1));
+    e.estimate().map_or(f32::NAN, |s| s.heading.get())
+}
+
+#[test]
+fn pitched_60_degrees_the_heading_turns_twice_as_fast_as_the_body_yaw_rate() {
+    // ψ̇ = (q sin φ + r cos φ)/cos θ: at φ = 0, θ = 60°, ψ̇ = r/0.5 = 2r.
+    let level_turn = heading_after_a_turn_at_pitch(0.0);
+    let pitched_turn = heading_after_a_turn_at_pitch(60.0_f32.to_radians());
+    assert!(level_turn > 0.0, "{level_turn}");
+    let ratio = pitched_turn / level_turn;
+    assert!((ratio - 2.0).abs() < 1e-3, "{ratio}");
+}
+
+#[test]
+fn near_vertical_the_heading_rate_is_capped_by_the_cos_pitch_floor() {
+    // At θ = 89° cos θ = 0.01745 is below the 0.1 floor: ψ̇ = r/0.1 = 10r, not 57r.
+    let level_turn = heading_after_a_turn_at_pitch(0.0);
+    let steep_turn = heading_after_a_turn_at_pitch(89.0_f32.to_radians());
+    let ratio = steep_turn / level_turn;
+    assert!((ratio - 10.0).abs() < 1e-2, "{ratio}");
+}
+
+/// The roll and pitch estimates after one 0.1 s step from a still start at `attitude`
+/// (roll, pitch) with the body rates `rates` (p, q, r); the attitude sensors still read the
+/// start.
+fn attitude_after_a_step(attitude: (f32, f32), rates: (f32, f32, f32)) -> (f32, f32) {
+    let sample = |(p, q, r): (f32, f32, f32)| NavSample {
+        roll: Radians::new(attitude.0),
+        pitch: Radians::new(attitude.1),
+        roll_rate: RadiansPerSecond::new(p),
+        pitch_rate: RadiansPerSecond::new(q),
+        ..level(0.0, r, 5.0)
+    };
+    let mut e = Estimator::new();
+    e.update(&params(), &sample((0.0, 0.0, 0.0)), DT);
+    e.update(&params(), &sample(rates), Seconds::new(0.1));
+    e.estimate()
+        .map_or((f32::NAN, f32::NAN), |s| (s.roll.get(), s.pitch.get()))
+}
+
+#[test]
+fn rolled_30_degrees_the_pitch_rate_is_q_cos_roll_minus_r_sin_roll() {
+    // θ̇ = q cos φ − r sin φ = 0.02·0.86603 − 0.1·0.5 = −0.032679: the same pitch as a level
+    // vehicle with q = −0.032679.
+    let roll = 30.0_f32.to_radians();
+    let (_, rolled) = attitude_after_a_step((roll, 0.0), (0.0, 0.02, 0.1));
+    let (_, level_pitch) = attitude_after_a_step((0.0, 0.0), (0.0, -0.032_679, 0.0));
+    assert!(level_pitch < 0.0, "{level_pitch}");
+    assert!(
+        (rolled - level_pitch).abs() < 1e-6,
+        "{rolled} vs {level_pitch}"
+    );
+}
+
+#[test]
+fn pitched_30_degrees_a_turn_adds_its_heading_rate_times_sin_pitch_to_the_roll_rate() {
+    // φ̇ = p + ψ̇ sin θ with ψ̇ = r/cos θ: 0.01 + 0.1/0.86603·0.5 = 0.067735: the same roll as
+    // a level vehicle with p = 0.067735.
+    let pitch = 30.0_f32.to_radians();
+    let (turning, _) = attitude_after_a_step((0.0, pitch), (0.01, 0.0, 0.1));
+    let (rolling, _) = attitude_after_a_step((0.0, 0.0), (0.067_735, 0.0, 0.0));
+    assert!(rolling > 0.0, "{rolling}");
+    assert!((turning - rolling).abs() < 1e-6, "{turning} vs {rolling}");
+}
