@@ -247,3 +247,96 @@ fn a_leak_is_bit_10_and_surfaces_unless_a_failsafe_fault_is_latched() {
         FaultAction::Failsafe
     );
 }
+
+#[test]
+fn a_set_intersects_exactly_the_sets_it_shares_a_flag_with() {
+    let latched = FaultFlags::LEAK | FaultFlags::SENSOR_STALE;
+    assert!(latched.intersects(FaultFlags::LEAK));
+    assert!(latched.intersects(FaultFlags::SURFACE_ACTION));
+    assert!(!latched.intersects(FaultFlags::PITCH_LIMIT));
+    assert!(!latched.intersects(FaultFlags::NONE));
+}
+
+#[test]
+fn latching_a_fault_that_is_already_latched_keeps_it() {
+    let latched = FaultFlags::LEAK | FaultFlags::SENSOR_STALE;
+    assert_eq!(latched.union(FaultFlags::LEAK), latched);
+    assert_eq!(latched | latched, latched);
+    assert_eq!(
+        latched.union(FaultFlags::LEAK | FaultFlags::PITCH_LIMIT),
+        FaultFlags::LEAK | FaultFlags::SENSOR_STALE | FaultFlags::PITCH_LIMIT
+    );
+}
+
+#[test]
+fn a_stream_never_seen_is_not_valid_even_for_zero_ticks() {
+    let config = remus100();
+    let mut monitor = FaultMonitor::new();
+    assert!(!monitor.stream_valid(0));
+    monitor.observe(Some(&sample(0)), false, config.thresholds(), DT);
+    assert!(monitor.stream_valid(0) && monitor.stream_valid(1));
+    assert!(!monitor.stream_valid(2));
+    monitor.observe(None, false, config.thresholds(), DT);
+    assert!(!monitor.stream_valid(0));
+}
+
+#[test]
+fn a_bad_timestep_during_boot_does_not_move_the_boot_deadline() {
+    // A tick with a NaN, infinite, zero or negative dt adds nothing to the time waited: the stream
+    // still trips at 1 s of good ticks, never later and never before.
+    let config = remus100();
+    for bad in [f32::NAN, f32::INFINITY, -0.5, 0.0] {
+        let mut monitor = FaultMonitor::new();
+        monitor.observe(None, false, config.thresholds(), Seconds::new(bad));
+        for tick in 1..=OPTIONS.boot + 3 {
+            let raised = monitor.observe(None, false, config.thresholds(), DT).raised;
+            assert_eq!(
+                raised.contains(FaultFlags::SENSOR_STALE),
+                tick >= OPTIONS.boot,
+                "tick {tick} after dt {bad}"
+            );
+        }
+    }
+}
+
+#[test]
+fn depth_and_pitch_exactly_at_the_envelope_limits_never_trip() {
+    let config = remus100();
+    let envelope = config.vehicle.envelope;
+    let mut monitor = FaultMonitor::new();
+    for k in 1..=3 * OPTIONS.envelope {
+        let at_limit = NavSample {
+            depth: envelope.max_depth,
+            pitch: if k % 2 == 0 {
+                envelope.max_pitch
+            } else {
+                Radians::new(-envelope.max_pitch.get())
+            },
+            ..sample(k)
+        };
+        let o = monitor.observe(Some(&at_limit), true, config.thresholds(), DT);
+        assert!(o.sample.is_some(), "sample {k}");
+        assert!(o.raised.is_empty(), "sample {k}: {:?}", o.raised);
+    }
+}
+
+#[test]
+fn enabling_the_frozen_check_counts_repeats_from_then_on() {
+    // Repeats seen while the check was off (frozen_ticks = 0) do not count once it is on.
+    let mut off = remus100();
+    off.failsafe.frozen_ticks = 0;
+    let on = remus100();
+    let s = sample(7);
+    let mut monitor = FaultMonitor::new();
+    for _ in 0..20 {
+        monitor.observe(Some(&s), true, off.thresholds(), DT);
+    }
+    for repeat in 1..=OPTIONS.frozen {
+        let raised = monitor.observe(Some(&s), true, on.thresholds(), DT).raised;
+        assert_eq!(
+            raised.contains(FaultFlags::SENSOR_FROZEN),
+            repeat == OPTIONS.frozen,
+            "repeat {repeat}"
+        );
+    }
+}
