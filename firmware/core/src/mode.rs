@@ -262,4 +262,68 @@ mod tests {
         assert!(request(Mode::Failsafe, ModeRequest::Idle, &c).is_err());
         assert!(request(Mode::Failsafe, ModeRequest::Surface, &c).is_err());
     }
+
+    #[test]
+    fn disarming_to_idle_is_accepted_from_any_mode_when_no_fault_is_latched() {
+        let clear = context(FaultFlags::NONE, FaultFlags::NONE, false);
+        for mode in [Mode::Idle, Mode::Manual, Mode::Autopilot, Mode::Surface] {
+            assert_eq!(
+                request(mode, ModeRequest::Idle, &clear),
+                Ok(Transition {
+                    mode: Mode::Idle,
+                    faults: FaultFlags::NONE
+                })
+            );
+        }
+    }
+
+    #[test]
+    fn surface_is_accepted_with_a_valid_stream_unless_a_failsafe_fault_is_latched() {
+        for faults in [
+            FaultFlags::NONE,
+            FaultFlags::DEPTH_ENVELOPE,
+            FaultFlags::LEAK | FaultFlags::OPERATOR_LINK,
+        ] {
+            let c = context(faults, faults, true);
+            assert_eq!(
+                request(Mode::Autopilot, ModeRequest::Surface, &c),
+                Ok(Transition {
+                    mode: Mode::Surface,
+                    faults
+                })
+            );
+        }
+        let no_stream = context(FaultFlags::NONE, FaultFlags::NONE, false);
+        assert!(request(Mode::Autopilot, ModeRequest::Surface, &no_stream).is_err());
+    }
+
+    #[test]
+    fn every_command_error_says_what_was_wrong() {
+        use core::fmt::Write;
+        struct Text([u8; 128], usize);
+        impl Write for Text {
+            fn write_str(&mut self, s: &str) -> core::fmt::Result {
+                let end = self.1 + s.len();
+                self.0
+                    .get_mut(self.1..end)
+                    .ok_or(core::fmt::Error)?
+                    .copy_from_slice(s.as_bytes());
+                self.1 = end;
+                Ok(())
+            }
+        }
+        for (error, words) in [
+            (CommandError::NonFinite, "not finite"),
+            (CommandError::OutOfRange, "outside its configured range"),
+            (
+                CommandError::NotAllowed,
+                "arming needs a valid sensor stream",
+            ),
+        ] {
+            let mut text = Text([0; 128], 0);
+            write!(text, "{error}").unwrap();
+            let text = core::str::from_utf8(&text.0[..text.1]).unwrap();
+            assert!(text.contains(words), "{error:?}: {text:?}");
+        }
+    }
 }
