@@ -41,4 +41,18 @@ mod tests {
         assert_eq!(clamp(5.0, -2.0, 2.0), 2.0);
         assert!(clamp(f32::NAN, -1.0, 1.0).is_nan());
     }
+
+    #[test]
+    fn nan_stays_nan_even_when_the_bounds_are_equal() {
+        assert!(clamp(f32::NAN, 1.0, 1.0).is_nan());
+        assert_eq!(clamp(3.0, f32::MAX, f32::MAX).to_bits(), f32::MAX.to_bits());
+    }
+
+    #[test]
+    fn a_value_on_a_bound_comes_back_bit_for_bit() {
+        // -0.0 == 0.0, but the host and MCU builds must agree bit for bit: a value equal to
+        // a bound is returned itself, not the bound.
+        assert_eq!(clamp(-0.0, 0.0, 1.0).to_bits(), (-0.0f32).to_bits());
+        assert_eq!(clamp(0.0, -1.0, -0.0).to_bits(), 0.0f32.to_bits());
+    }
 }
