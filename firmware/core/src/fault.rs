@@ -46,7 +46,7 @@ pub struct FaultFlags(u16);
 
 impl FaultFlags {
     /// No valid navigation sample for too many ticks (stream lost, stale, never started).
-    pub const SENSOR_STALE: Self = Self(1 << 0);
+    pub const SENSOR_STALE: Self = Self(1);
     /// A sensor value was NaN or ±Inf.
     pub const SENSOR_NON_FINITE: Self = Self(1 << 1);
     /// A sensor value was outside its physical range.
