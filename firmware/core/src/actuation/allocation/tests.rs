@@ -381,6 +381,40 @@ fn bad_geometries_are_refused() {
 }
 
 #[test]
+fn each_non_finite_geometry_value_alone_is_refused_as_non_finite() {
+    // Not as a bad sail plane or accepted: a NaN sail effectiveness or share, or an infinite
+    // roll moment coefficient, each with everything else valid.
+    let good = TailGeometry::cruciform(limits(0.35), 50.0);
+    let sail = SailPlane {
+        pitch_effectiveness: -0.5,
+        pitch_share: 0.5,
+        limits: limits(0.3),
+    };
+    let mut with_sail = good;
+    with_sail.sail_plane = Some(sail);
+    assert!(Allocator::new(&with_sail).is_ok());
+    let mut nan_effectiveness = with_sail;
+    nan_effectiveness.sail_plane = Some(SailPlane {
+        pitch_effectiveness: f32::NAN,
+        ..sail
+    });
+    let mut nan_share = with_sail;
+    nan_share.sail_plane = Some(SailPlane {
+        pitch_share: f32::NAN,
+        ..sail
+    });
+    let mut infinite_roll = good;
+    infinite_roll.roll_moment_coefficient = f32::INFINITY;
+    for bad in [nan_effectiveness, nan_share, infinite_roll] {
+        assert_eq!(
+            Allocator::new(&bad),
+            Err(AllocationError::NonFinite),
+            "{bad:?}"
+        );
+    }
+}
+
+#[test]
 fn each_non_finite_demand_component_alone_counts_as_zero_and_is_flagged() {
     // The rest of each demand is well within reach: only the bad component sets the flag.
     for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
