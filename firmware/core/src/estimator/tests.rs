@@ -442,3 +442,18 @@ fn pitched_30_degrees_a_turn_adds_its_heading_rate_times_sin_pitch_to_the_roll_r
     assert!(rolling > 0.0, "{rolling}");
     assert!((turning - rolling).abs() < 1e-6, "{turning} vs {rolling}");
 }
+
+#[test]
+fn rolled_60_degrees_the_body_yaw_rate_turns_the_heading_at_half_its_rate() {
+    // ψ̇ = (q sin φ + r cos φ)/cos θ = 0.1·0.5 at φ = 60°, θ = 0, q = 0: half the level turn.
+    let rolled = |yaw_rate: f32| NavSample {
+        roll: Radians::new(60.0_f32.to_radians()),
+        ..level(0.0, yaw_rate, 5.0)
+    };
+    let mut e = Estimator::new();
+    e.update(&params(), &rolled(0.0), DT);
+    e.update(&params(), &rolled(0.1), Seconds::new(0.1));
+    let heading = e.estimate().map_or(f32::NAN, |s| s.heading.get());
+    let ratio = heading / heading_after_a_turn_at_pitch(0.0);
+    assert!((ratio - 0.5).abs() < 1e-3, "{ratio}");
+}
