@@ -22,3 +22,26 @@ pub mod profile;
 pub mod roll;
 pub mod speed;
 pub mod suction;
+
+/// Test inputs for the loops' guards: `good` with each value in turn NaN, +∞ and −∞, then
+/// with its last value (the step's dt) set to each of `bad_dts`. Each case has one bad value.
+#[cfg(test)]
+pub(crate) fn each_input_bad_alone<const N: usize>(
+    good: [f32; N],
+    bad_dts: &[f32],
+) -> std::vec::Vec<[f32; N]> {
+    let mut cases = std::vec::Vec::new();
+    for index in 0..N {
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let mut v = good;
+            v[index] = bad;
+            cases.push(v);
+        }
+    }
+    for &dt in bad_dts {
+        let mut v = good;
+        v[N - 1] = dt;
+        cases.push(v);
+    }
+    cases
+}

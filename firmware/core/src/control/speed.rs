@@ -389,20 +389,7 @@ mod tests {
             )
         };
         assert!(run(&mut wound.clone(), good).get() > 6.0);
-        let mut cases: Vec<[f32; 4]> = Vec::new();
-        for index in 0..4 {
-            for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
-                let mut v = good;
-                v[index] = bad;
-                cases.push(v);
-            }
-        }
-        for dt in [0.0, -0.01] {
-            let mut v = good;
-            v[3] = dt;
-            cases.push(v);
-        }
-        for v in cases {
+        for v in crate::control::each_input_bad_alone(good, &[0.0, -0.01]) {
             let mut loop_ = wound;
             let thrust = run(&mut loop_, v);
             assert_eq!(thrust.get().to_bits(), 0.0_f32.to_bits(), "{v:?}");

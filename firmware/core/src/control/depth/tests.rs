@@ -410,20 +410,7 @@ fn each_bad_input_to_the_pitch_loop_alone_gives_zero_plane_and_keeps_the_state()
         )
     };
     assert!(run(&mut wound.clone(), good).plane.get() < -0.1);
-    let mut cases: Vec<[f32; 7]> = Vec::new();
-    for index in 0..7 {
-        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
-            let mut v = good;
-            v[index] = bad;
-            cases.push(v);
-        }
-    }
-    for dt in [0.0, -0.01] {
-        let mut v = good;
-        v[6] = dt;
-        cases.push(v);
-    }
-    for v in cases {
+    for v in crate::control::each_input_bad_alone(good, &[0.0, -0.01]) {
         let mut loop_ = wound;
         assert_eq!(run(&mut loop_, v), DepthOutput::default(), "{v:?}");
         assert_eq!(loop_, wound, "{v:?}");

@@ -424,20 +424,7 @@ fn each_bad_input_alone_gives_zero_rudder_and_keeps_the_state() {
         )
     };
     assert!(run(&mut controller.clone(), good).rudder.get().abs() > 0.1);
-    let mut cases: Vec<[f32; 6]> = Vec::new();
-    for index in 0..6 {
-        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
-            let mut v = good;
-            v[index] = bad;
-            cases.push(v);
-        }
-    }
-    for dt in [0.0, -0.02] {
-        let mut v = good;
-        v[5] = dt;
-        cases.push(v);
-    }
-    for v in cases {
+    for v in crate::control::each_input_bad_alone(good, &[0.0, -0.02]) {
         let out = run(&mut controller, v);
         assert_eq!(out.rudder.get().to_bits(), 0.0_f32.to_bits(), "{v:?}");
         assert_eq!(controller, before, "{v:?}");
