@@ -201,4 +201,23 @@ mod tests {
         let solution = solve(&planes).expect("feasible");
         assert!((solution.t - 0.5).abs() < 1e-6 && (solution.x - 0.3).abs() < 1e-6);
     }
+
+    #[test]
+    fn crossed_bounds_give_the_x_of_the_least_worst_violation_not_the_upper_bound() {
+        // x ≤ 0.5, x ≥ 0.6 and x ≥ 0.55 (as round-off can leave them at a sharp vertex):
+        // x = 0.5 violates by 0.1, x = 0.6 by 0.1, x = 0.55 by 0.05 either way.
+        let planes = [
+            plane(1.0, 0.0, 0.5),
+            plane(-1.0, 0.0, -0.6),
+            plane(-1.0, 0.0, -0.55),
+        ];
+        assert!((largest_x(&planes, 0.0) - 0.55).abs() < 1e-6);
+        // The same with t in the bounds: x ≤ 0.9 − t, x ≥ 0.6 and x ≥ 0.55 at t = 0.4.
+        let planes = [
+            plane(1.0, 1.0, 0.9),
+            plane(-1.0, 0.0, -0.6),
+            plane(-1.0, 0.0, -0.55),
+        ];
+        assert!((largest_x(&planes, 0.4) - 0.55).abs() < 1e-6);
+    }
 }

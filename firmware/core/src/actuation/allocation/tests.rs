@@ -517,3 +517,47 @@ fn a_demand_the_surfaces_make_at_their_limits_is_met_and_not_flagged() {
         }
     }
 }
+
+#[test]
+fn the_null_vector_is_of_unit_length_and_moves_no_axis() {
+    // Cruciform, X tail and a skewed tail (fins at 0.1, 1.2, 3.0, 4.0 rad).
+    let mut skewed = TailGeometry::cruciform(limits(0.35), 50.0);
+    for (fin, angle) in skewed.fins.iter_mut().zip([0.1, 1.2, 3.0, 4.0]) {
+        fin.angle = Radians::new(angle);
+    }
+    let geometries = [
+        TailGeometry::cruciform(limits(0.35), 50.0),
+        TailGeometry::x_tail(limits(0.35), 50.0),
+        skewed,
+    ];
+    for tail in geometries {
+        let b = geometry::effectiveness(&tail);
+        let (_, null) = geometry::inverse(&b).expect("full rank");
+        assert!((null.norm() - 1.0).abs() < 1e-6, "{null:?}");
+        for axis in 0..3 {
+            let moved: f32 = (0..4).map(|fin| b[(axis, fin)] * null[fin]).sum();
+            assert!(moved.abs() < 1e-6, "axis {axis}: {moved} for {null:?}");
+        }
+    }
+}
+
+#[test]
+fn a_tail_is_refused_when_its_rows_are_nearly_dependent_relative_to_their_lengths() {
+    let with_angles = |angles: [f32; 4]| {
+        let mut tail = TailGeometry::cruciform(limits(0.35), 50.0);
+        for (fin, angle) in tail.fins.iter_mut().zip(angles) {
+            fin.angle = Radians::new(angle);
+        }
+        Allocator::new(&tail)
+    };
+    // Three fins within 0.04 rad and one at π/2: |n| = 3.0e-3 against a product of row
+    // lengths of 0.217, a relative 1.4e-2 above the limit 1e-3: accepted.
+    assert!(with_angles([0.0, 0.02, 0.04, PI / 2.0]).is_ok());
+    // Fins at 0, 0.1, 0.2, 0.3 rad: 2.8e-4 against 9.1e-2, a relative 3.1e-3: accepted.
+    assert!(with_angles([0.0, 0.1, 0.2, 0.3]).is_ok());
+    // Fins at 0, 0.05, 0.1, 0.15 rad: 3.5e-5 against 4.6e-2, a relative 7.5e-4: refused.
+    assert_eq!(
+        with_angles([0.0, 0.05, 0.1, 0.15]),
+        Err(AllocationError::RankDeficient)
+    );
+}
