@@ -90,3 +90,80 @@ impl DepthKeeping {
         s.push("least_depth_m", "least depth", Some(least), "m");
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value(s: &Figures, key: &str) -> f64 {
+        s.figures
+            .iter()
+            .find(|f| f.key == key)
+            .and_then(|f| f.value)
+            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
+    }
+
+    /// A record at `time` with depth, pitch, heading and virtual δs; `setpoint` heading 3.0 rad,
+    /// depth 10 m.
+    fn record(time: f64, depth: f64, pitch: f64, heading: f64, stern: f32, set: bool) -> Record {
+        Record {
+            time,
+            position: [0.0, 0.0, depth],
+            euler: [0.0, pitch, heading],
+            virtual_command: [0.0, stern, 0.0],
+            setpoint: set.then_some(protocol::Setpoint {
+                heading: 3.0,
+                depth: 10.0,
+                speed: 1.5,
+            }),
+            ..Record::default()
+        }
+    }
+
+    #[test]
+    fn the_statistics_are_of_the_steady_part_against_the_setpoint() {
+        // Before 10 s: far off (ignored). From 10 s: depth errors 0.4, −0.1, 0.1, −0.2 (mean
+        // 0.05, RMS √0.055, largest 0.4); heading errors 0.1, −0.1, 0.2 (3.2 rad wrapped to
+        // 3.2 − 2π), 0 (RMS √0.015); the record without a setpoint counts for pitch, δs and
+        // the least depth only.
+        let wrapped = 3.2 - std::f64::consts::TAU;
+        let records = [
+            record(8.0, 30.0, 1.0, 0.0, 1.0, true),
+            record(9.0, 2.0, -1.0, 1.0, -1.0, true),
+            record(10.0, 10.4, 0.1, 3.1, 0.2, true),
+            record(11.0, 9.9, -0.1, 2.9, 0.2, true),
+            record(12.0, 10.1, 0.1, wrapped, -0.2, true),
+            record(13.0, 9.8, -0.1, 3.0, -0.2, true),
+            record(14.0, 9.85, 0.0, 0.0, 0.0, false),
+        ];
+        let mut s = Figures::default();
+        DepthKeeping { steady_from: 10.0 }.figures(&mut s, &records);
+        assert!(s.warnings.is_empty(), "{s:?}");
+        let close = |key: &str, expected: f64| {
+            let v = value(&s, key);
+            assert!((v - expected).abs() < 1e-9, "{key}: {v}, not {expected}");
+        };
+        close("depth_error_rms_m", 0.055f64.sqrt());
+        close("depth_error_mean_m", 0.05);
+        close("depth_error_max_m", 0.4);
+        close("pitch_rms_deg", 0.008f64.sqrt().to_degrees());
+        close(
+            "stern_plane_rms_deg",
+            (0.8 * f64::from(0.2f32).powi(2)).sqrt().to_degrees(),
+        );
+        close("heading_error_rms_deg", 0.015f64.sqrt().to_degrees());
+        close("least_depth_m", 9.8);
+    }
+
+    #[test]
+    fn a_steady_part_without_a_setpoint_is_warned_of_and_gives_no_figures() {
+        let records = [
+            record(5.0, 10.0, 0.0, 3.0, 0.0, true),
+            record(10.0, 10.0, 0.0, 3.0, 0.0, false),
+        ];
+        let mut s = Figures::default();
+        DepthKeeping { steady_from: 10.0 }.figures(&mut s, &records);
+        assert!(s.figures.is_empty(), "{s:?}");
+        assert_eq!(s.warnings, ["no setpoint in the analysed part"]);
+    }
+}

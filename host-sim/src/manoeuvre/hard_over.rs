@@ -154,3 +154,210 @@ impl HardOver {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::Surfaces;
+    use super::*;
+    use crate::link::OperatorCommand;
+    use protocol::VirtualAxes;
+
+    /// Flies `hard_over` from heading `origin` over the measured `headings`, one per tick of
+    /// 0.1 s; gives the virtual rudder ordered on each tick (`None`: no order) and the marks.
+    fn fly(hard_over: &HardOver, origin: f64, headings: &[f32]) -> (Vec<Option<f32>>, Vec<Mark>) {
+        let mut setpoint = protocol::Setpoint::default();
+        let (mut commands, mut marks) = (Vec::new(), Vec::new());
+        let mut orders = Orders {
+            tick: 0,
+            period: 0.1,
+            rpm: 1000.0,
+            setpoint: &mut setpoint,
+            commands: &mut commands,
+            marks: &mut marks,
+        };
+        let Pilot::HardOver(mut progress) = hard_over.first_rudder(origin, &mut orders) else {
+            panic!("a hard-over flies a hard-over");
+        };
+        let mut ordered = Vec::new();
+        for (tick, &heading) in (1..).zip(headings) {
+            orders.tick = tick;
+            orders.commands.clear();
+            let frame = protocol::SensorFrame {
+                heading,
+                ..protocol::SensorFrame::default()
+            };
+            hard_over.fly(&mut progress, &frame, &mut orders);
+            ordered.push(match orders.commands.as_slice() {
+                [] => None,
+                [OperatorCommand::Manual(m)] => match m.demand {
+                    Surfaces::Axes(VirtualAxes { yaw, .. }) => Some(yaw),
+                    other => panic!("{other:?}"),
+                },
+                other => panic!("{other:?}"),
+            });
+        }
+        (ordered, marks)
+    }
+
+    fn assert_orders(got: &[Option<f32>], want: &[Option<f32>]) {
+        assert_eq!(got.len(), want.len(), "{got:?}");
+        for (g, w) in got.iter().zip(want) {
+            match (g, w) {
+                (Some(g), Some(w)) => assert!((g - w).abs() < 1e-6, "{got:?} against {want:?}"),
+                (None, None) => {}
+                _ => panic!("{got:?} against {want:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn the_rudder_ramps_to_hard_over_and_reverses_once_the_heading_has_changed_by_as_much() {
+        // δ = 0.25 rad at 1.25 rad/s: 0.125 rad per 0.1 s tick. Positive rudder turns to port:
+        // the reversal waits for the rudder to be at δ and the heading 0.25 rad below the
+        // start (−0.5 on the first tick is too early, −0.2499 too little), then ramps to −δ
+        // and holds; a later heading change (+0.5) reverses nothing.
+        let hard_over = HardOver {
+            start: 0.0,
+            rudder: 0.25,
+            rate: 1.25,
+        };
+        let headings = [-0.5, -0.24, -0.2499, -0.25, -0.5, -0.5, -0.5, -0.5, 0.5];
+        let (ordered, marks) = fly(&hard_over, 0.0, &headings);
+        assert_orders(
+            &ordered,
+            &[
+                Some(0.125),
+                Some(0.25),
+                None,
+                Some(0.125),
+                Some(0.0),
+                Some(-0.125),
+                Some(-0.25),
+                None,
+                None,
+            ],
+        );
+        let kinds: Vec<MarkKind> = marks.iter().map(|m| m.kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                MarkKind::Start { rudder: Some(0.25) },
+                MarkKind::Execute { rudder: -0.25 }
+            ]
+        );
+        assert_eq!(marks.get(1).map(|m| m.tick), Some(4));
+    }
+
+    #[test]
+    fn a_starboard_hard_over_waits_for_the_heading_to_rise_across_pi() {
+        // Start at 3.0 rad, δ = −0.2 rad (starboard, heading rising) in one tick: 3.15 rad is
+        // measured as 3.15 − 2π, a change of 0.15; 3.25 − 2π is 0.25.
+        let hard_over = HardOver {
+            start: 0.0,
+            rudder: -0.2,
+            rate: 10.0,
+        };
+        let turn = |h: f64| super::super::f32_of(h - std::f64::consts::TAU);
+        let headings = [3.0, turn(3.15), turn(3.25), 2.0];
+        let (ordered, _) = fly(&hard_over, 3.0, &headings);
+        assert_orders(&ordered, &[Some(-0.2), None, Some(0.2), None]);
+    }
+
+    fn record(time: f64, heading: f64, east: f64) -> Record {
+        Record {
+            time,
+            position: [1.5 * time, east, 10.0],
+            euler: [0.0, 0.0, heading],
+            ..Record::default()
+        }
+    }
+
+    /// Port turn (positive rudder) from 10 s: the heading falls 0.02 rad/s to −0.2 rad at the
+    /// execute (20 s), 0.01 rad/s on to −0.25 rad at 25 s, back to 0 at 35 s; the track goes to port by
+    /// 0.1 m/s to the last record (50 s). Before 10 s: heading 0.3, east 5 (not analysed).
+    fn records() -> Vec<Record> {
+        (0..=50)
+            .map(|k| {
+                let t = f64::from(k);
+                let heading = match t {
+                    t if t < 10.0 => 0.3,
+                    t if t <= 20.0 => -0.02 * (t - 10.0),
+                    t if t <= 25.0 => -0.2 - 0.01 * (t - 20.0),
+                    t if t <= 35.0 => -0.25 + 0.025 * (t - 25.0),
+                    _ => 0.0,
+                };
+                let east = if t < 10.0 { 5.0 } else { -0.1 * (t - 10.0) };
+                record(t, heading, east)
+            })
+            .collect()
+    }
+
+    fn marks(execute: bool) -> Vec<Mark> {
+        let mut marks = vec![Mark {
+            tick: 1000,
+            time: 10.0,
+            kind: MarkKind::Start { rudder: Some(0.2) },
+        }];
+        if execute {
+            marks.push(Mark {
+                tick: 2000,
+                time: 20.0,
+                kind: MarkKind::Execute { rudder: -0.2 },
+            });
+        }
+        marks
+    }
+
+    fn value(s: &Figures, key: &str) -> Option<f64> {
+        s.figures
+            .iter()
+            .find(|f| f.key == key)
+            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
+            .value
+    }
+
+    #[test]
+    fn the_overshoots_are_measured_from_the_second_execute_and_the_deviation_from_the_start() {
+        let hard_over = HardOver {
+            start: 10.0,
+            rudder: 0.2,
+            rate: 0.1,
+        };
+        let mut s = Figures::default();
+        hard_over.figures(&mut s, &records(), &marks(true));
+        assert!(s.warnings.is_empty(), "{s:?}");
+        let close = |key: &str, want: f64| {
+            let v = value(&s, key).unwrap_or(f64::NAN);
+            assert!((v - want).abs() < 1e-9, "{key}: {v}, not {want}");
+        };
+        close("time_to_second_execute_s", 10.0);
+        // Heading change −0.2 at the execute, −0.25 at most after it: 0.05 rad.
+        close("yaw_overshoot_deg", 0.05f64.to_degrees());
+        // 1 m to port at the execute, 4 m at the last record.
+        close("lateral_overshoot_m", 3.0);
+        close("max_lateral_deviation_m", 4.0);
+    }
+
+    #[test]
+    fn a_hard_over_without_a_second_execute_is_warned_of_and_has_no_overshoots() {
+        let hard_over = HardOver {
+            start: 10.0,
+            rudder: 0.2,
+            rate: 0.1,
+        };
+        let mut s = Figures::default();
+        hard_over.figures(&mut s, &records(), &marks(false));
+        assert_eq!(value(&s, "time_to_second_execute_s"), None);
+        assert_eq!(value(&s, "yaw_overshoot_deg"), None);
+        assert_eq!(value(&s, "lateral_overshoot_m"), None);
+        assert!((value(&s, "max_lateral_deviation_m").unwrap_or(0.0) - 4.0).abs() < 1e-9);
+        assert_eq!(
+            s.warnings,
+            ["the heading change never reached the rudder deflection: no second execute"]
+        );
+        // No record from the start: no figures at all.
+        let mut s = Figures::default();
+        hard_over.figures(&mut s, &records()[..10], &marks(true));
+        assert_eq!(s, Figures::default());
+    }
+}

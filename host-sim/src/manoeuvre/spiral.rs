@@ -226,3 +226,212 @@ pub(super) fn figures(s: &mut Figures, marks: &[Mark]) {
         "deg/s",
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::link::OperatorCommand;
+    use protocol::VirtualAxes;
+
+    /// What one tick of the operator did.
+    #[derive(Debug, PartialEq)]
+    struct Tick {
+        /// The rudder ordered (`None`: no order).
+        rudder: Option<f32>,
+        /// The step mark left, as (rudder, yaw rate, steady).
+        step: Option<(f64, f64, bool)>,
+        /// The spiral has ended.
+        done: bool,
+    }
+
+    /// Flies `spiral` from tick 0 over the measured yaw `rates`, one per tick of 0.1 s.
+    fn fly(spiral: &Spiral, rates: &[f32]) -> (Option<f32>, Vec<Tick>) {
+        let mut setpoint = protocol::Setpoint::default();
+        let (mut commands, mut marks) = (Vec::new(), Vec::new());
+        let mut orders = Orders {
+            tick: 0,
+            period: 0.1,
+            rpm: 1000.0,
+            setpoint: &mut setpoint,
+            commands: &mut commands,
+            marks: &mut marks,
+        };
+        let Pilot::Spiral(mut progress) = spiral.first_step(&mut orders) else {
+            panic!("a spiral flies spiral steps");
+        };
+        let rudder = |commands: &[OperatorCommand]| match commands {
+            [] => None,
+            [OperatorCommand::Manual(m)] => match m.demand {
+                super::super::Surfaces::Axes(VirtualAxes { yaw, .. }) => Some(yaw),
+                other => panic!("{other:?}"),
+            },
+            other => panic!("{other:?}"),
+        };
+        let first = rudder(orders.commands);
+        assert_eq!(
+            orders.marks.first().map(|m| m.kind),
+            Some(MarkKind::Start {
+                rudder: spiral.steps.first().copied()
+            })
+        );
+        let mut ticks = Vec::new();
+        for (tick, &yaw_rate) in (1..).zip(rates) {
+            orders.tick = tick;
+            orders.commands.clear();
+            orders.marks.clear();
+            let frame = protocol::SensorFrame {
+                yaw_rate,
+                ..protocol::SensorFrame::default()
+            };
+            let done = spiral.fly(&mut progress, &frame, &mut orders);
+            let step = match orders.marks.as_slice() {
+                [] => None,
+                [
+                    Mark {
+                        kind:
+                            MarkKind::SpiralStep {
+                                rudder,
+                                yaw_rate,
+                                steady,
+                            },
+                        ..
+                    },
+                ] => Some((*rudder, *yaw_rate, *steady)),
+                other => panic!("{other:?}"),
+            };
+            ticks.push(Tick {
+                rudder: rudder(orders.commands),
+                step,
+                done,
+            });
+        }
+        (first, ticks)
+    }
+
+    #[test]
+    fn each_step_is_held_until_steady_or_max_hold_and_then_the_next_is_ordered() {
+        // Window 0.3 s (3 samples), min hold 1 s, max hold 2 s. Step 1 (0.1 rad) is steady
+        // from the start but held to 1 s (tick 10); step 2 (−0.1 rad) never steadies (the
+        // rate ramps 0.1 per tick) and ends at 2 s (tick 30), not steady, its rate the mean
+        // of the last window (1.8, 1.9, 2.0); then the spiral is done.
+        let spiral = Spiral {
+            start: 0.0,
+            steps: vec![0.1, -0.1],
+            min_hold: 1.0,
+            max_hold: 2.0,
+            tolerance: 0.01,
+            window: 0.3,
+        };
+        let mut rates = vec![0.5f32; 10];
+        rates.extend((1..=21u8).map(|k| 0.1 * f32::from(k)));
+        let (first, ticks) = fly(&spiral, &rates);
+        assert_eq!(first, Some(0.1));
+        let steps: Vec<(usize, (f64, f64, bool))> = (1..)
+            .zip(&ticks)
+            .filter_map(|(tick, t)| t.step.map(|s| (tick, s)))
+            .collect();
+        assert_eq!(steps.len(), 2, "{steps:?}");
+        let [(t1, (r1, w1, s1)), (t2, (r2, w2, s2))] = [steps[0], steps[1]];
+        assert_eq!((t1, r1, s1), (10, 0.1, true));
+        assert!((w1 - 0.5).abs() < 1e-9);
+        assert_eq!((t2, r2, s2), (30, -0.1, false));
+        assert!((w2 - 1.9).abs() < 1e-6, "{w2}");
+        let orders: Vec<(usize, f32)> = (1..)
+            .zip(&ticks)
+            .filter_map(|(tick, t)| t.rudder.map(|r| (tick, r)))
+            .collect();
+        assert_eq!(orders, [(10, -0.1)]);
+        let done: Vec<bool> = ticks.iter().map(|t| t.done).collect();
+        assert!(
+            done[..29].iter().all(|d| !d) && done[29..].iter().all(|d| *d),
+            "{done:?}"
+        );
+    }
+
+    #[test]
+    fn a_window_rounded_past_min_hold_is_waited_for() {
+        // Window 0.25 s is 3 samples of 0.1 s: two windows need 6 samples, more than the
+        // 0.5 s min hold gives; the steady step ends at tick 6, not 5.
+        let spiral = Spiral {
+            start: 0.0,
+            steps: vec![0.1],
+            min_hold: 0.5,
+            max_hold: 10.0,
+            tolerance: 0.01,
+            window: 0.25,
+        };
+        let (_, ticks) = fly(&spiral, &[0.2; 8]);
+        let ended: Vec<usize> = (1..)
+            .zip(&ticks)
+            .filter_map(|(tick, t)| t.step.map(|_| tick))
+            .collect();
+        assert_eq!(ended, [6]);
+    }
+
+    fn step(rudder: f64, yaw_rate: f64, steady: bool) -> Mark {
+        Mark {
+            tick: 0,
+            time: 0.0,
+            kind: MarkKind::SpiralStep {
+                rudder,
+                yaw_rate,
+                steady,
+            },
+        }
+    }
+
+    fn value(s: &Figures, key: &str) -> Option<f64> {
+        s.figures
+            .iter()
+            .find(|f| f.key == key)
+            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
+            .value
+    }
+
+    #[test]
+    fn the_figures_count_the_steps_and_measure_hysteresis_and_the_rate_at_zero_rudder() {
+        // Rudder 0.1 visited at 0.5 and 0.45 rad/s (0.05 apart), zero rudder at 0.02 and
+        // −0.08 (0.1 apart: the hysteresis); one step not steady.
+        let marks = [
+            Mark {
+                tick: 0,
+                time: 0.0,
+                kind: MarkKind::Armed,
+            },
+            step(0.1, 0.5, true),
+            step(0.0, 0.02, true),
+            step(-0.1, -0.5, false),
+            step(0.0, -0.08, true),
+            step(0.1, 0.45, true),
+        ];
+        let mut s = Figures::default();
+        figures(&mut s, &marks);
+        assert_eq!(s.spiral.len(), 5);
+        assert_eq!(
+            s.spiral.get(2),
+            Some(&SpiralPoint {
+                rudder_deg: (-0.1f64).to_degrees(),
+                yaw_rate_deg_s: (-0.5f64).to_degrees(),
+                steady: false,
+            })
+        );
+        assert_eq!(value(&s, "spiral_steps"), Some(5.0));
+        assert_eq!(value(&s, "spiral_steps_steady"), Some(4.0));
+        let hysteresis = value(&s, "spiral_hysteresis_deg_s").unwrap_or(f64::NAN);
+        assert!(
+            (hysteresis - 0.1f64.to_degrees()).abs() < 1e-9,
+            "{hysteresis}"
+        );
+        let at_zero = value(&s, "spiral_yaw_rate_at_zero_rudder_deg_s").unwrap_or(f64::NAN);
+        assert!((at_zero - 0.08f64.to_degrees()).abs() < 1e-9, "{at_zero}");
+    }
+
+    #[test]
+    fn without_repeated_or_zero_rudders_there_is_no_hysteresis_nor_rate_at_zero() {
+        let mut s = Figures::default();
+        figures(&mut s, &[step(0.1, 0.5, true), step(-0.1, -0.5, true)]);
+        assert_eq!(value(&s, "spiral_steps"), Some(2.0));
+        assert_eq!(value(&s, "spiral_hysteresis_deg_s"), None);
+        assert_eq!(value(&s, "spiral_yaw_rate_at_zero_rudder_deg_s"), None);
+    }
+}
