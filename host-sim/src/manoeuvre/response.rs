@@ -175,6 +175,7 @@ pub fn first_rudder(marks: &[Mark]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::{FRAC_PI_2, TAU};
 
     /// Unit step response of ω²/(s² + 2ζω s + ω²), ζ < 1.
     fn second_order(t: f64, zeta: f64, omega: f64) -> f64 {
@@ -228,5 +229,117 @@ mod tests {
         let u = unwrap([3.1, -3.1, -3.0]);
         assert!((u[1] - (std::f64::consts::TAU - 3.1)).abs() < 1e-12);
         assert!((rms([3.0, 4.0]) - 12.5f64.sqrt()).abs() < 1e-12);
+        assert!(rms([]).abs() < f64::EPSILON);
+    }
+
+    #[test]
+    fn the_step_figures_ignore_samples_before_the_start_and_say_what_was_not_reached() {
+        // A ramp from 0 to 0.8 of a step of 10 (never 90 %, never in the 2 % band), with
+        // samples of 100 before the start at 1 s that would count as reached and overshot.
+        let t: Vec<f64> = (0..=20).map(f64::from).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t < 1.0 {
+                    100.0
+                } else {
+                    0.4 * (t - 1.0).min(20.0)
+                }
+            })
+            .collect();
+        let r = step_response(&t, &y, 1.0, 0.0, 10.0, 0.02, 5.0).expect("a step");
+        assert!(r.overshoot.abs() < f64::EPSILON, "{}", r.overshoot);
+        assert_eq!(r.rise_time, None);
+        assert_eq!(r.settling_time, None);
+        assert!((r.band - 0.2).abs() < 1e-12);
+        // The last 5 s (15 to 20 s: 5.6 to 7.6) are 3.4 below the target on average.
+        assert!((r.steady_error + 3.4).abs() < 1e-12, "{}", r.steady_error);
+        // In the band from the first sample: settled at once; no step or no sample: None.
+        let flat = [10.0; 21];
+        let r = step_response(&t, &flat, 0.0, 0.0, 10.0, 0.02, 5.0).expect("a step");
+        assert_eq!(r.settling_time, Some(0.0));
+        assert_eq!(r.rise_time, Some(0.0));
+        assert_eq!(step_response(&t, &flat, 0.0, 10.0, 10.0, 0.02, 5.0), None);
+        assert_eq!(
+            step_response(&t, &flat, 0.0, 0.0, f64::NAN, 0.02, 5.0),
+            None
+        );
+        assert_eq!(step_response(&t, &flat, 21.0, 0.0, 10.0, 0.02, 5.0), None);
+    }
+
+    fn record(time: f64, north: f64, east: f64, heading: f64) -> Record {
+        Record {
+            time,
+            position: [north, east, 0.0],
+            euler: [0.0, 0.0, heading],
+            ..Record::default()
+        }
+    }
+
+    #[test]
+    fn a_turn_is_measured_from_the_start_first_turn_positive_on_either_side() {
+        // Heading east (π/2) at the start, 2 s in; the vehicle then goes 1 m south and turns
+        // south (heading rising): a starboard turn, which a negative rudder gives.
+        let records = [
+            record(0.0, 50.0, 50.0, 0.0),
+            record(2.0, 10.0, 20.0, std::f64::consts::FRAC_PI_2),
+            record(3.0, 9.0, 21.0, 2.0),
+            record(4.0, 8.0, 22.0, 3.0),
+            record(5.0, 7.0, 22.5, -3.0),
+        ];
+        let starboard = Turn::new(&records, 2.0, -0.2).expect("records from the start");
+        assert_eq!(starboard.t, [2.0, 3.0, 4.0, 5.0]);
+        let change = [0.0, 2.0 - FRAC_PI_2, 3.0 - FRAC_PI_2, TAU - 3.0 - FRAC_PI_2];
+        let lateral = [0.0, 1.0, 2.0, 3.0];
+        for (got, want) in starboard.change.iter().zip(change) {
+            assert!((got - want).abs() < 1e-12, "{:?}", starboard.change);
+        }
+        for (got, want) in starboard.lateral.iter().zip(lateral) {
+            assert!((got - want).abs() < 1e-12, "{:?}", starboard.lateral);
+        }
+        // The same track after a positive (port) rudder counts both negative.
+        let port = Turn::new(&records, 2.0, 0.2).expect("records from the start");
+        assert!(
+            port.change
+                .iter()
+                .zip(change)
+                .all(|(g, w)| (g + w).abs() < 1e-12)
+        );
+        assert!(
+            port.lateral
+                .iter()
+                .zip(lateral)
+                .all(|(g, w)| (g + w).abs() < 1e-12)
+        );
+        assert!(Turn::new(&records, 6.0, 0.2).is_none());
+        // peak: over [a, b), None when no sample is in it.
+        assert_eq!(
+            starboard.peak(3.0, 5.0, |i| starboard.lateral[i]),
+            Some(2.0)
+        );
+        assert_eq!(
+            starboard.peak(2.0, 2.5, |i| -starboard.lateral[i]),
+            Some(0.0)
+        );
+        assert_eq!(starboard.peak(5.5, 9.0, |i| starboard.lateral[i]), None);
+    }
+
+    #[test]
+    fn the_executes_and_the_first_rudder_are_read_from_the_marks() {
+        let mark = |time: f64, kind: MarkKind| Mark {
+            tick: 0,
+            time,
+            kind,
+        };
+        let marks = [
+            mark(1.0, MarkKind::Armed),
+            mark(2.0, MarkKind::Start { rudder: None }),
+            mark(3.0, MarkKind::Start { rudder: Some(-0.3) }),
+            mark(4.0, MarkKind::Execute { rudder: 0.3 }),
+            mark(6.0, MarkKind::Execute { rudder: -0.3 }),
+        ];
+        assert_eq!(executes(&marks), [4.0, 6.0]);
+        assert!((first_rudder(&marks) + 0.3).abs() < f64::EPSILON);
+        assert!((first_rudder(&marks[..2]) - 1.0).abs() < f64::EPSILON);
     }
 }

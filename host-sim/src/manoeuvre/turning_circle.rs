@@ -186,3 +186,104 @@ fn tactical(records: &[Record], start: f64) -> (Option<f64>, Option<f64>, Option
         h.map(|r| across(r).abs()),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::link::OperatorCommand;
+    use protocol::VirtualAxes;
+
+    fn value(s: &Figures, key: &str) -> Option<f64> {
+        s.figures
+            .iter()
+            .find(|f| f.key == key)
+            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
+            .value
+    }
+
+    #[test]
+    fn the_approach_speed_is_the_mean_of_the_two_seconds_before_the_start() {
+        // 3 m/s until 8 s, 1 m/s from 8 s to the start at 10 s, 9 m/s after it; the track is
+        // straight, so no circle is fitted and the heading never turns 90°.
+        let records: Vec<Record> = (0..=40u32)
+            .map(|k| {
+                let t = 0.5 * f64::from(k);
+                let u = match t {
+                    t if t < 8.0 => 3.0,
+                    t if t < 10.0 => 1.0,
+                    _ => 9.0,
+                };
+                Record {
+                    time: t,
+                    position: [u * t, 0.0, 10.0],
+                    relative: [u, 0.0, 0.0],
+                    ..Record::default()
+                }
+            })
+            .collect();
+        let circle = TurningCircle {
+            start: 10.0,
+            surfaces: Surfaces::Axes(VirtualAxes::default()),
+            steady_from: 15.0,
+        };
+        let mut s = Figures::default();
+        circle.figures(&mut s, &records);
+        assert_eq!(value(&s, "approach_speed_m_s"), Some(1.0));
+        for key in [
+            "steady_radius_m",
+            "speed_loss_percent",
+            "advance_m",
+            "transfer_m",
+        ] {
+            assert_eq!(value(&s, key), None, "{key}");
+        }
+        assert_eq!(value(&s, "tactical_diameter_m"), None);
+        assert_eq!(
+            s.warnings,
+            ["no circle could be fitted to the track after 15 s"]
+        );
+        // No record at or after the start: no track figures either.
+        let mut s = Figures::default();
+        circle.figures(&mut s, &records[..20]);
+        assert_eq!(value(&s, "advance_m"), None);
+    }
+
+    #[test]
+    fn the_turn_holds_the_surfaces_and_marks_the_virtual_rudder_if_there_is_one() {
+        let axes = Surfaces::Axes(VirtualAxes {
+            yaw: 0.3,
+            ..VirtualAxes::default()
+        });
+        let raw = Surfaces::Surfaces([0.1, 0.0, -0.1, 0.0, 0.0]);
+        for (surfaces, rudder) in [(axes, Some(f64::from(0.3f32))), (raw, None)] {
+            let mut setpoint = protocol::Setpoint::default();
+            let (mut commands, mut marks) = (Vec::new(), Vec::new());
+            let mut orders = Orders {
+                tick: 7,
+                period: 0.1,
+                rpm: 1200.0,
+                setpoint: &mut setpoint,
+                commands: &mut commands,
+                marks: &mut marks,
+            };
+            let circle = TurningCircle {
+                start: 0.7,
+                surfaces,
+                steady_from: 30.0,
+            };
+            assert_eq!(circle.start_turn(&mut orders), Pilot::Holding);
+            assert_eq!(
+                commands,
+                [OperatorCommand::Manual(protocol::ManualCommand {
+                    demand: surfaces,
+                    rpm: 1200.0
+                })]
+            );
+            assert_eq!(marks.len(), 1);
+            assert_eq!(
+                marks.first().map(|m| (m.tick, m.kind)),
+                Some((7, MarkKind::Start { rudder }))
+            );
+        }
+    }
+}
