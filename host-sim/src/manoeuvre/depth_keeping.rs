@@ -166,4 +166,15 @@ mod tests {
         assert!(s.figures.is_empty(), "{s:?}");
         assert_eq!(s.warnings, ["no setpoint in the analysed part"]);
     }
+
+    #[test]
+    fn the_statistics_start_at_a_quarter_of_the_run_unless_given() {
+        let steady_from = |table: &str| match super::super::load(table) {
+            Ok(super::super::Manoeuvre::DepthKeeping(d)) => d.steady_from,
+            other => panic!("{other:?}"),
+        };
+        assert!((steady_from("kind = \"depth_keeping\"") - 5.0).abs() < 1e-12);
+        let given = steady_from("kind = \"depth_keeping\"\nsteady_from = 12.5");
+        assert!((given - 12.5).abs() < 1e-12);
+    }
 }

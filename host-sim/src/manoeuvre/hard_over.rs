@@ -360,4 +360,28 @@ mod tests {
         hard_over.figures(&mut s, &records()[..10], &marks(true));
         assert_eq!(s, Figures::default());
     }
+
+    #[test]
+    fn an_unset_rudder_and_rate_are_the_presets_and_given_ones_are_in_radians() {
+        let hard_over = |table: &str| match super::super::load(table) {
+            Ok(super::super::Manoeuvre::HardOver(h)) => h,
+            other => panic!("{other:?}"),
+        };
+        let (limit, rate) = super::super::remus_rudder();
+        let unset = hard_over("kind = \"hard_over\"\nstart = 2.0");
+        assert_eq!(
+            unset,
+            HardOver {
+                start: 2.0,
+                rudder: limit,
+                rate
+            }
+        );
+        let given = hard_over("kind = \"hard_over\"\nrudder_deg = -5.0\nrate_deg_s = 4.0");
+        assert!(
+            (given.rudder + 5f64.to_radians()).abs() < 1e-12,
+            "{given:?}"
+        );
+        assert!((given.rate - 4f64.to_radians()).abs() < 1e-12, "{given:?}");
+    }
 }

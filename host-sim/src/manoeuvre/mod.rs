@@ -340,3 +340,39 @@ impl Context<'_> {
         Ok(r)
     }
 }
+
+/// The checked manoeuvre of a 20 s REMUS 100 scenario whose `[manoeuvre]` table is `table`.
+#[cfg(test)]
+fn load(table: &str) -> Result<Manoeuvre, FileError> {
+    let text = format!(
+        r#"
+name = "test"
+vehicle = "../vehicles/remus100.toml"
+preset = "remus100"
+duration = 20.0
+control_rate = 100.0
+plant_step = 0.01
+
+[initial]
+depth = 10.0
+speed = 1.5
+rpm = "trim"
+
+[manoeuvre]
+{table}
+"#
+    );
+    // The text pretends to live in the scenario directory, so that the vehicle path resolves.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join("manoeuvre_for_test.toml");
+    crate::scenario::Scenario::from_toml_str(&text, &path).map(|s| s.manoeuvre)
+}
+
+/// The preset's (rudder limit, rudder rate) of the virtual yaw axis, rad and rad/s.
+#[cfg(test)]
+fn remus_rudder() -> (f64, f64) {
+    let flight = Autopilot::new(auv_core::presets::remus100()).expect("the preset is valid");
+    let (limit, rate) = flight.virtual_limits().axis(Axis::Yaw);
+    (f64::from(limit.get()), f64::from(rate.get()))
+}

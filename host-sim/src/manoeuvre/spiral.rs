@@ -434,4 +434,45 @@ mod tests {
         assert_eq!(value(&s, "spiral_hysteresis_deg_s"), None);
         assert_eq!(value(&s, "spiral_yaw_rate_at_zero_rudder_deg_s"), None);
     }
+
+    #[test]
+    fn unset_holds_window_and_tolerance_take_their_defaults_and_steps_are_in_radians() {
+        let spiral = match super::super::load("kind = \"spiral\"\nrudder_steps_deg = [5.0, -10.0]")
+        {
+            Ok(super::super::Manoeuvre::Spiral(s)) => s,
+            other => panic!("{other:?}"),
+        };
+        let want = Spiral {
+            start: 0.0,
+            steps: vec![5f64.to_radians(), (-10f64).to_radians()],
+            min_hold: 30.0,
+            max_hold: 120.0,
+            tolerance: 0.05f64.to_radians(),
+            window: 5.0,
+        };
+        assert_eq!(spiral, want);
+    }
+
+    #[test]
+    fn a_spiral_with_holds_or_windows_that_do_not_fit_is_refused() {
+        let error = |extra: &str| {
+            let table = format!("kind = \"spiral\"\nrudder_steps_deg = [5.0]\n{extra}");
+            match super::super::load(&table) {
+                Err(e) => e.to_string(),
+                Ok(m) => panic!("{extra}: accepted as {m:?}"),
+            }
+        };
+        assert!(error("min_hold = 40.0\nmax_hold = 39.0").contains("manoeuvre.max_hold"));
+        assert!(error("min_hold = 10.0\nwindow = 5.5").contains("manoeuvre.window"));
+        let empty = super::super::load("kind = \"spiral\"\nrudder_steps_deg = []");
+        assert!(
+            empty
+                .as_ref()
+                .is_err_and(|e| e.to_string().contains("at least one step")),
+            "{empty:?}"
+        );
+        // At the limits: max_hold = min_hold and two windows filling min_hold are accepted.
+        let table = "kind = \"spiral\"\nrudder_steps_deg = [5.0]\nmin_hold = 10.0\nmax_hold = 10.0\nwindow = 5.0";
+        assert!(super::super::load(table).is_ok());
+    }
 }
