@@ -249,18 +249,36 @@ mod tests {
     }
 
     #[test]
-    fn a_starboard_hard_over_waits_for_the_heading_to_rise_across_pi() {
-        // Start at 3.0 rad, δ = −0.2 rad (starboard, heading rising) in one tick: 3.15 rad is
-        // measured as 3.15 − 2π, a change of 0.15; 3.25 − 2π is 0.25.
+    fn a_starboard_hard_over_ramps_toward_negative_and_waits_for_the_heading_to_rise_across_pi() {
+        // Start at 3.0 rad, δ = −0.3 rad (starboard, heading rising) at 0.1 rad per tick:
+        // −0.1, −0.2, −0.3. 3.15 rad is measured as 3.15 − 2π, a change of 0.15; 3.35 − 2π is
+        // 0.35, past 0.3: back through zero to +0.3 in six ticks.
         let hard_over = HardOver {
             start: 0.0,
-            rudder: -0.2,
-            rate: 10.0,
+            rudder: -0.3,
+            rate: 1.0,
         };
         let turn = |h: f64| super::super::f32_of(h - std::f64::consts::TAU);
-        let headings = [3.0, turn(3.15), turn(3.25), 2.0];
+        let mut headings = vec![3.0, 3.0, 3.0, turn(3.15), turn(3.35)];
+        headings.extend([2.0; 7]);
         let (ordered, _) = fly(&hard_over, 3.0, &headings);
-        assert_orders(&ordered, &[Some(-0.2), None, Some(0.2), None]);
+        assert_orders(
+            &ordered,
+            &[
+                Some(-0.1),
+                Some(-0.2),
+                Some(-0.3),
+                None,
+                Some(-0.2),
+                Some(-0.1),
+                Some(0.0),
+                Some(0.1),
+                Some(0.2),
+                Some(0.3),
+                None,
+                None,
+            ],
+        );
     }
 
     fn record(time: f64, heading: f64, east: f64) -> Record {

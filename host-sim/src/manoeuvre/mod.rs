@@ -376,3 +376,245 @@ fn remus_rudder() -> (f64, f64) {
     let (limit, rate) = flight.virtual_limits().axis(Axis::Yaw);
     (f64::from(limit.get()), f64::from(rate.get()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn loaded(table: &str) -> Manoeuvre {
+        load(table).unwrap_or_else(|e| panic!("{table}: {e}"))
+    }
+
+    fn refused(table: &str) -> String {
+        match load(table) {
+            Err(e) => e.to_string(),
+            Ok(m) => panic!("{table}: accepted as {m:?}"),
+        }
+    }
+
+    #[test]
+    fn each_kind_is_named_as_written_started_when_given_and_flown_by_whom_it_says() {
+        let kinds = [
+            ("kind = \"open_loop\"", "open_loop", 0.0, false),
+            (
+                "kind = \"turning_circle\"\nstart = 1.5\nrudder_deg = 5.0",
+                "turning_circle",
+                1.5,
+                false,
+            ),
+            (
+                "kind = \"zigzag\"\nstart = 2.5\nrudder_deg = 5.0",
+                "zigzag",
+                2.5,
+                false,
+            ),
+            (
+                "kind = \"spiral\"\nstart = 3.5\nrudder_steps_deg = [5.0]",
+                "spiral",
+                3.5,
+                false,
+            ),
+            ("kind = \"hard_over\"\nstart = 4.5", "hard_over", 4.5, false),
+            (
+                "kind = \"step\"\nstart = 5.5\ndepth = 12.0",
+                "step",
+                5.5,
+                true,
+            ),
+            ("kind = \"depth_keeping\"", "depth_keeping", 0.0, true),
+        ];
+        for (table, kind, start, closed_loop) in kinds {
+            let m = loaded(table);
+            assert_eq!(m.kind(), kind);
+            assert!((m.start() - start).abs() < 1e-12, "{kind}: {}", m.start());
+            assert_eq!(m.closed_loop(), closed_loop, "{kind}");
+        }
+    }
+
+    #[test]
+    fn the_rpm_is_that_of_the_kinds_flown_in_manual() {
+        let rpm = |table: &str| {
+            let file: ManoeuvreFile = toml::from_str(table).unwrap_or_else(|e| panic!("{e}"));
+            match file.rpm() {
+                Some(RpmFile::Value(v)) => Some(*v),
+                Some(RpmFile::Keyword(k)) => panic!("{k}"),
+                None => None,
+            }
+        };
+        for kind in [
+            "open_loop",
+            "turning_circle",
+            "zigzag",
+            "spiral",
+            "hard_over",
+        ] {
+            assert_eq!(
+                rpm(&format!("kind = \"{kind}\"\nrpm = 900.0")),
+                Some(900.0),
+                "{kind}"
+            );
+            assert_eq!(rpm(&format!("kind = \"{kind}\"")), None, "{kind}");
+        }
+        assert_eq!(rpm("kind = \"step\"\ndepth = 5.0"), None);
+        assert_eq!(rpm("kind = \"depth_keeping\""), None);
+    }
+
+    #[test]
+    fn a_rudder_must_be_given_non_zero_and_within_the_presets_range() {
+        let (limit, _) = remus_rudder();
+        assert!(refused("kind = \"zigzag\"").contains("required for kind = \"zigzag\""));
+        assert!(refused("kind = \"zigzag\"\nrudder_deg = 0.0").contains("non-zero"));
+        let beyond = format!(
+            "kind = \"zigzag\"\nrudder_deg = {}",
+            -1.5 * limit.to_degrees()
+        );
+        assert!(refused(&beyond).contains("rudder range"));
+        // Just inside the range, and a hard-over's given rudder goes through the same check.
+        let inside = format!(
+            "kind = \"zigzag\"\nrudder_deg = {}",
+            0.99 * limit.to_degrees()
+        );
+        assert!(
+            matches!(loaded(&inside), Manoeuvre::ZigZag(z) if (z.rudder - 0.99 * limit).abs() < 1e-9)
+        );
+        let hard_over = format!(
+            "kind = \"hard_over\"\nrudder_deg = {}",
+            1.5 * limit.to_degrees()
+        );
+        assert!(refused(&hard_over).contains("manoeuvre.rudder_deg"));
+    }
+
+    fn orders<'a>(
+        setpoint: &'a mut protocol::Setpoint,
+        commands: &'a mut Vec<OperatorCommand>,
+        marks: &'a mut Vec<Mark>,
+    ) -> Orders<'a> {
+        Orders {
+            tick: 10,
+            period: 0.1,
+            rpm: 1000.0,
+            setpoint,
+            commands,
+            marks,
+        }
+    }
+
+    #[test]
+    fn the_operator_starts_each_kind_and_waits_for_a_heading_where_it_needs_one() {
+        let frame = protocol::SensorFrame {
+            heading: 0.5,
+            ..protocol::SensorFrame::default()
+        };
+        let (mut setpoint, mut commands, mut marks) = Default::default();
+        for (table, without_frame) in [
+            ("kind = \"open_loop\"", Pilot::Holding),
+            ("kind = \"depth_keeping\"", Pilot::Holding),
+            (
+                "kind = \"turning_circle\"\nrudder_deg = 5.0",
+                Pilot::Holding,
+            ),
+            ("kind = \"step\"\ndepth = 12.0", Pilot::Holding),
+            ("kind = \"zigzag\"\nrudder_deg = 5.0", Pilot::Waiting),
+            ("kind = \"hard_over\"", Pilot::Waiting),
+        ] {
+            let m = loaded(table);
+            let mut o = orders(&mut setpoint, &mut commands, &mut marks);
+            let mut pilot = Pilot::Waiting;
+            m.fly(&mut pilot, None, &mut o);
+            assert_eq!(pilot, without_frame, "{table}");
+            m.fly(&mut pilot, Some(&frame), &mut o);
+            let started = !matches!(pilot, Pilot::Waiting);
+            assert!(started, "{table}: {pilot:?}");
+            if m.kind() == "zigzag" {
+                assert!(matches!(pilot, Pilot::ZigZag(_)), "{pilot:?}");
+            }
+            if m.kind() == "hard_over" {
+                assert!(matches!(pilot, Pilot::HardOver(_)), "{pilot:?}");
+            }
+        }
+        // A spiral's first step; a step ends it, which holds from then on.
+        let spiral = loaded(
+            "kind = \"spiral\"\nrudder_steps_deg = [5.0]\nmin_hold = 0.2\nmax_hold = 0.2\nwindow = 0.1",
+        );
+        let mut o = orders(&mut setpoint, &mut commands, &mut marks);
+        let mut pilot = Pilot::Waiting;
+        spiral.fly(&mut pilot, None, &mut o);
+        assert!(matches!(pilot, Pilot::Spiral(_)), "{pilot:?}");
+        o.tick = 11;
+        spiral.fly(&mut pilot, Some(&frame), &mut o);
+        spiral.fly(&mut pilot, None, &mut o);
+        assert!(
+            matches!(pilot, Pilot::Spiral(_)),
+            "a tick without a frame decides nothing"
+        );
+        o.tick = 12;
+        spiral.fly(&mut pilot, Some(&frame), &mut o);
+        assert_eq!(pilot, Pilot::Holding);
+        // The zig-zag and the hard-over fly their legs on each frame: the hard-over ramps
+        // its rudder at once, the zig-zag reverses once the heading has fallen by 5°.
+        let turned = protocol::SensorFrame {
+            heading: 0.3,
+            ..frame
+        };
+        for table in [
+            "kind = \"zigzag\"\nrudder_deg = 5.0",
+            "kind = \"hard_over\"",
+        ] {
+            let m = loaded(table);
+            let mut o = orders(&mut setpoint, &mut commands, &mut marks);
+            let mut pilot = Pilot::Waiting;
+            m.fly(&mut pilot, Some(&frame), &mut o);
+            o.commands.clear();
+            o.tick = 11;
+            m.fly(&mut pilot, Some(&turned), &mut o);
+            assert!(!o.commands.is_empty(), "{table}: the rudder is ordered");
+            assert!(!matches!(pilot, Pilot::Holding), "{table}");
+        }
+    }
+
+    #[test]
+    fn the_figures_are_those_of_the_kind() {
+        let records: Vec<Record> = (0..=200u32)
+            .map(|k| Record {
+                time: 0.1 * f64::from(k),
+                position: [0.15 * f64::from(k), 0.0, 10.0],
+                relative: [1.5, 0.0, 0.0],
+                setpoint: Some(protocol::Setpoint {
+                    heading: 0.0,
+                    depth: 10.0,
+                    speed: 1.5,
+                }),
+                ..Record::default()
+            })
+            .collect();
+        let has = |table: &str, key: &str| {
+            loaded(table)
+                .figures(&records, &[])
+                .figures
+                .iter()
+                .any(|f| f.key == key)
+        };
+        assert_eq!(
+            loaded("kind = \"open_loop\"").figures(&records, &[]),
+            Figures::default()
+        );
+        assert!(has(
+            "kind = \"turning_circle\"\nrudder_deg = 5.0",
+            "approach_speed_m_s"
+        ));
+        assert!(has(
+            "kind = \"zigzag\"\nrudder_deg = 5.0",
+            "time_to_first_execute_s"
+        ));
+        assert!(has(
+            "kind = \"spiral\"\nrudder_steps_deg = [5.0]",
+            "spiral_steps"
+        ));
+        assert!(has("kind = \"hard_over\"", "max_lateral_deviation_m"));
+        assert!(has("kind = \"depth_keeping\"", "depth_error_rms_m"));
+        assert!(has(
+            "kind = \"step\"\nstart = 5.0\ndepth = 12.0",
+            "max_pitch_deg"
+        ));
+    }
+}

@@ -368,6 +368,26 @@ mod tests {
         assert_eq!(ended, [6]);
     }
 
+    #[test]
+    fn a_change_of_exactly_the_tolerance_is_not_yet_steady() {
+        // One-sample windows: 1.0 then 1.5 rad/s differ by the tolerance 0.5 (not steady);
+        // 1.5 and 1.5 are steady, at tick 3.
+        let spiral = Spiral {
+            start: 0.0,
+            steps: vec![0.1],
+            min_hold: 0.2,
+            max_hold: 10.0,
+            tolerance: 0.5,
+            window: 0.1,
+        };
+        let (_, ticks) = fly(&spiral, &[1.0, 1.5, 1.5, 1.5]);
+        let ended: Vec<usize> = (1..)
+            .zip(&ticks)
+            .filter_map(|(tick, t)| t.step.map(|_| tick))
+            .collect();
+        assert_eq!(ended, [3]);
+    }
+
     fn step(rudder: f64, yaw_rate: f64, steady: bool) -> Mark {
         Mark {
             tick: 0,
@@ -471,6 +491,28 @@ mod tests {
                 .is_err_and(|e| e.to_string().contains("at least one step")),
             "{empty:?}"
         );
+        // A step beyond the preset's rudder range (REMUS 100: its virtual yaw limit).
+        let (limit, _) = super::super::remus_rudder();
+        let beyond = format!("rudder_steps_deg = [{}]", 1.5 * limit.to_degrees());
+        let table = format!("kind = \"spiral\"\n{beyond}");
+        let refused = super::super::load(&table);
+        assert!(
+            refused
+                .as_ref()
+                .is_err_and(|e| e.to_string().contains("rudder range")),
+            "{refused:?}"
+        );
+        // At the limit (as written in degrees, to its last bit or not): accepted, clamped.
+        let table = format!(
+            "kind = \"spiral\"\nrudder_steps_deg = [{}]",
+            limit.to_degrees()
+        );
+        match super::super::load(&table) {
+            Ok(super::super::Manoeuvre::Spiral(s)) => {
+                assert!(s.steps.iter().all(|r| r.abs() <= limit), "{s:?}");
+            }
+            other => panic!("{other:?}"),
+        }
         // At the limits: max_hold = min_hold and two windows filling min_hold are accepted.
         let table = "kind = \"spiral\"\nrudder_steps_deg = [5.0]\nmin_hold = 10.0\nmax_hold = 10.0\nwindow = 5.0";
         assert!(super::super::load(table).is_ok());
