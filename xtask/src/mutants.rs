@@ -233,6 +233,7 @@ fn run_one(
     } else {
         &[]
     };
+    let tests = test_arguments(packages);
     std::fs::create_dir_all(&output).with_context(|| format!("create {}", output.display()))?;
     let run_arguments = arguments.clone();
     let sh = repo.shell()?;
@@ -246,7 +247,7 @@ fn run_one(
     // for missed mutants and timeouts alike).
     cmd!(
         sh,
-        "{tool} mutants {run_arguments...} {baseline...} --jobs 1 --output {output}"
+        "{tool} mutants {run_arguments...} {baseline...} {tests...} --jobs 1 --output {output}"
     )
     .ignore_status()
     .run()
@@ -292,6 +293,24 @@ fn run_one(
         write_score(repo, &row, &score, elapsed.as_secs(), &commit)?;
     }
     Ok(score)
+}
+
+/// The tests each mutant of `packages` runs.
+///
+/// The flight crates: their unit and integration tests, not the doctests (examples of use,
+/// compiled one by one: slow, and they check no behaviour the tests do not) nor the benches.
+/// host-sim: its unit tests only, built alone (`--lib` on every cargo command): the manoeuvre
+/// figures are pinned by tests on synthetic runs with hand-computed answers, so a mutant that
+/// only a whole-scenario check (a range around published data) notices counts as missed. That
+/// also takes a host-sim mutant from 50-75 s (thirty test binaries linked, the validation
+/// scenarios flown) to about 10 s.
+fn test_arguments(packages: &[(&str, &str)]) -> &'static [&'static str] {
+    let host = |name: &str| HOST.iter().any(|(host, _)| *host == name);
+    if !packages.is_empty() && packages.iter().all(|(name, _)| host(name)) {
+        &["--cargo-arg=--lib"]
+    } else {
+        &["--cargo-test-arg=--tests"]
+    }
 }
 
 /// The cached cargo-mutants, if it is the pinned version.
@@ -618,6 +637,14 @@ mod tests {
         };
         assert!(complete(&with_timeouts, 420).is_ok());
         assert!(complete(&with_timeouts, 421).is_err());
+    }
+
+    #[test]
+    fn host_sim_runs_its_unit_tests_and_the_flight_crates_all_but_doctests() {
+        assert_eq!(test_arguments(HOST), ["--cargo-arg=--lib"]);
+        assert_eq!(test_arguments(FLIGHT), ["--cargo-test-arg=--tests"]);
+        let mixed = [FLIGHT[0], HOST[0]];
+        assert_eq!(test_arguments(&mixed), ["--cargo-test-arg=--tests"]);
     }
 
     #[test]

@@ -286,13 +286,19 @@ mod tests {
     /// 0 to 60 s every 0.1 s, the step at 10 s from `BEFORE` to `after`: the heading from 3.0
     /// rad across π by `heading_step` rad (wrapped as measured), the depth from 5 m by
     /// `depth_step` m. Largest |pitch| and |roll| after the step: 0.2 and 0.1 rad (0.5 and
-    /// 0.7 before it).
+    /// 0.7 before it). Before the step the vehicle turns a full circle to 2.9 rad at the step
+    /// (0.1 rad short of the setpoint), so its unwrapped heading there is 2π above the first
+    /// one: the target is taken on the branch of the heading at the step.
     fn records(after: protocol::Setpoint, heading_step: f64, depth_step: f64) -> Vec<Record> {
         (0..=600u32)
             .map(|k| {
                 let t = f64::from(k) * 0.1;
-                let heading = wrap_pi_f64(3.0 + heading_step * heading_progress(t));
-                let mut euler = [0.0, 0.0, heading];
+                let unwrapped = match k {
+                    k if k < 100 => 2.9 - TAU * (1.0 - t / 10.0),
+                    100 => 2.9,
+                    _ => 3.0 + heading_step * heading_progress(t),
+                };
+                let mut euler = [0.0, 0.0, wrap_pi_f64(unwrapped)];
                 match k {
                     20 => euler[0] = -0.7,
                     50 => euler[1] = 0.5,
