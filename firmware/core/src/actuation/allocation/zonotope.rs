@@ -235,4 +235,66 @@ mod tests {
             assert!((s - expected).abs() < 1e-5, "{pitch}: {s}");
         }
     }
+
+    fn cruciform() -> Zonotope<TAIL_FACES> {
+        let limits = SurfaceLimits::new(Radians::new(0.35), RadiansPerSecond::new(1.0)).unwrap();
+        let tail = TailGeometry::cruciform(limits, 50.0);
+        Zonotope::tail(
+            &geometry::effectiveness(&tail),
+            &geometry::max_deflections(&tail),
+        )
+    }
+
+    #[test]
+    fn a_line_parallel_to_a_face_is_empty_beyond_it_and_runs_on_within_it() {
+        // Cruciform, Δ = 0.35: the rudders' yaw face is at 0.35, parallel to pitch. Yaw 0.5 is
+        // beyond it (no pitch helps); yaw 0.3 leaves pitch its whole range, past both ends.
+        let zonotope = cruciform();
+        let pitch = axes(0.0, 1.0, 0.0);
+        assert_eq!(zonotope.line(&axes(0.0, 0.0, 0.5), &pitch), None);
+        assert_eq!(zonotope.line(&axes(0.0, 0.0, 0.36), &pitch), None);
+        let (low, high) = zonotope.line(&axes(0.0, 0.0, 0.3), &pitch).expect("inside");
+        assert!(low < -0.3 && high > 0.3, "{low} {high}");
+    }
+
+    #[test]
+    fn a_point_on_a_face_lies_on_its_own_line_across_that_face() {
+        // On the yaw face (yaw = 0.35 exactly), along yaw: s = 0 is on the line, the face's
+        // round-off slack ahead and the opposite face 0.7 behind.
+        let zonotope = cruciform();
+        let face = zonotope
+            .faces
+            .iter()
+            .find(|f| f.normal.z > 0.99)
+            .expect("a yaw face");
+        let on_face = face.normal * face.support;
+        let (low, high) = zonotope.line(&on_face, &face.normal).expect("on the face");
+        assert!((0.0..1e-5).contains(&high), "{high}");
+        assert!((low + 0.7).abs() < 1e-5, "{low}");
+    }
+
+    #[test]
+    fn a_line_along_a_face_is_not_cut_by_its_round_off_tilt() {
+        // As for reach: the port plane 10 µrad off 270° tilts the yaw face 5 µrad toward
+        // pitch. From that face with pitch 0.1, the line along pitch (length 3) runs to the
+        // planes' Δ = 0.35: s from −0.45/3 to 0.25/3.
+        let limits = SurfaceLimits::new(Radians::new(0.35), RadiansPerSecond::new(1.0)).unwrap();
+        let mut tail = TailGeometry::cruciform(limits, 50.0);
+        tail.fins[3].angle = Radians::new(3.0 * core::f32::consts::FRAC_PI_2 + 1e-5);
+        let zonotope = Zonotope::tail(
+            &geometry::effectiveness(&tail),
+            &geometry::max_deflections(&tail),
+        );
+        let face = zonotope
+            .faces
+            .iter()
+            .find(|f| f.normal.z > 0.99)
+            .expect("a yaw face");
+        let pitch = axes(0.0, 1.0, 0.0);
+        let along_face = pitch - face.normal * face.normal.dot(&pitch);
+        let from = face.normal * face.support + along_face * 0.1;
+        let (low, high) = zonotope.line(&from, &(pitch * 3.0)).expect("on the face");
+        assert!((high - 0.25 / 3.0).abs() < 1e-4, "{high}");
+        assert!((low + 0.45 / 3.0).abs() < 1e-4, "{low}");
+    }
 }
