@@ -122,3 +122,89 @@ pub fn surfaces(
     }
     Ok(demand)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Manoeuvre, load};
+    use super::*;
+
+    /// The surfaces of a REMUS 100 turning circle (four tail fins of ±13.6°, no sail plane)
+    /// whose surface fields are `fields`, or its error.
+    fn surfaces(fields: &str) -> Result<Surfaces, String> {
+        match load(&format!("kind = \"turning_circle\"\n{fields}")) {
+            Ok(Manoeuvre::TurningCircle(t)) => Ok(t.surfaces),
+            Ok(other) => panic!("{other:?}"),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    fn rad(deg: f64) -> f32 {
+        super::super::f32_of(deg.to_radians())
+    }
+
+    #[test]
+    fn raw_angles_are_taken_in_radians_within_the_presets_limit_on_surfaces_it_has() {
+        assert_eq!(
+            surfaces("fins_deg = [10.0, -5.0, 0.0, 13.6]"),
+            Ok(Surfaces::Surfaces([
+                rad(10.0),
+                rad(-5.0),
+                0.0,
+                rad(13.6),
+                0.0
+            ]))
+        );
+        // Zero on the absent sail plane is allowed, anything else refused.
+        assert!(surfaces("fins_deg = [1.0, 0.0, 0.0, 0.0, 0.0]").is_ok());
+        let absent = surfaces("fins_deg = [0.0, 0.0, 0.0, 0.0, 1.0]");
+        assert!(
+            absent
+                .as_ref()
+                .is_err_and(|e| e.contains("surface 4 does not exist")),
+            "{absent:?}"
+        );
+        let beyond = surfaces("fins_deg = [0.0, 14.0]");
+        assert!(
+            beyond
+                .as_ref()
+                .is_err_and(|e| e.contains("surface 1: 14° is beyond")),
+            "{beyond:?}"
+        );
+        let six = surfaces("fins_deg = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+        assert!(
+            six.as_ref()
+                .is_err_and(|e| e.contains("at most 5 surfaces, got 6")),
+            "{six:?}"
+        );
+    }
+
+    #[test]
+    fn raw_angles_and_virtual_deflections_are_not_given_together() {
+        for field in ["rudder_deg = 1.0", "stern_deg = 1.0", "aileron_deg = 1.0"] {
+            let both = surfaces(&format!("fins_deg = [0.0]\n{field}"));
+            assert!(
+                both.as_ref().is_err_and(|e| e.contains("not both")),
+                "{field}: {both:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn virtual_deflections_go_in_radians_when_the_tail_can_give_them() {
+        assert_eq!(
+            surfaces("rudder_deg = 5.0\nstern_deg = -3.0\naileron_deg = 1.0"),
+            Ok(Surfaces::Axes(protocol::VirtualAxes {
+                roll: rad(1.0),
+                pitch: rad(-3.0),
+                yaw: rad(5.0),
+            }))
+        );
+        let beyond = surfaces("rudder_deg = 13.0\nstern_deg = 13.0\naileron_deg = 13.0");
+        assert!(
+            beyond
+                .as_ref()
+                .is_err_and(|e| e.contains("beyond what the preset's fins can give")),
+            "{beyond:?}"
+        );
+    }
+}

@@ -245,7 +245,10 @@ mod tests {
                 MarkKind::Execute { rudder: -0.25 }
             ]
         );
+        // The execute is marked at its tick, 4 ticks of 0.1 s after the start at tick 0.
         assert_eq!(marks.get(1).map(|m| m.tick), Some(4));
+        let time = marks.get(1).map_or(f64::NAN, |m| m.time);
+        assert!((time - 0.4).abs() < 1e-12, "{time}");
     }
 
     #[test]
