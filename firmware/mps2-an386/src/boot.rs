@@ -17,9 +17,19 @@ pub struct Booted {
     /// The node.
     pub node: Node,
     /// How it is to be stepped.
-    pub timing: Timing,
-    /// Its control period \[µs\].
-    pub period_us: u32,
+    pub pace: Pace,
+}
+
+/// How a configured node is stepped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pace {
+    /// Once per sync frame of the simulator.
+    Lockstep,
+    /// Once per SysTick period of `reload + 1` ticks ([`realtime::reload`]).
+    Realtime {
+        /// SysTick's reload value for the control period.
+        reload: u32,
+    },
 }
 
 /// Why the node did not start.
@@ -59,27 +69,26 @@ pub fn configure<L: ByteLink>(bus: &mut StreamBus<L>) -> Result<Booted, BootErro
         .unwrap_or(ConfigStatus::Accepted);
     // An answer that cannot be sent changes nothing: the run fails at its first frame.
     let _ = bus.send_ready(status);
-    built
-        .map(|node| Booted {
-            node,
-            timing: config.timing,
-            period_us: config.period_us,
-        })
-        .map_err(BootError::Refused)
+    built.map_err(BootError::Refused)
 }
 
-fn build(preset: &str, period_us: u32, timing: Timing, polled: bool) -> Result<Node, ConfigStatus> {
+fn build(
+    preset: &str,
+    period_us: u32,
+    timing: Timing,
+    polled: bool,
+) -> Result<Booted, ConfigStatus> {
     let preset = Preset::from_name(preset).ok_or(ConfigStatus::UnknownPreset)?;
-    if timing == Timing::Realtime {
-        if !polled {
-            return Err(ConfigStatus::Timing);
-        }
-        if realtime::reload(period_us).is_none() {
-            return Err(ConfigStatus::Period);
-        }
-    }
+    let pace = match timing {
+        Timing::Lockstep => Pace::Lockstep,
+        Timing::Realtime if !polled => return Err(ConfigStatus::Timing),
+        Timing::Realtime => Pace::Realtime {
+            reload: realtime::reload(period_us).ok_or(ConfigStatus::Period)?,
+        },
+    };
     // The node derives dt from the period as the host builds do (`NodeConfig::dt`), so the
     // two step with the same bits.
     let node_config = NodeConfig::new(period_us).map_err(|_| ConfigStatus::Period)?;
-    Node::new(preset.config(), node_config).map_err(|_| ConfigStatus::Refused)
+    let node = Node::new(preset.config(), node_config).map_err(|_| ConfigStatus::Refused)?;
+    Ok(Booted { node, pace })
 }

@@ -1,10 +1,10 @@
 //! The node image's program: boot, configure, run, report, exit.
 
-use auv_frame_stream::{RunReport, Timing};
+use auv_frame_stream::RunReport;
 use cortex_m::peripheral::SYST;
 
 use crate::board;
-use crate::boot::{self, Booted};
+use crate::boot::{self, Booted, Pace};
 use crate::cost::{self, Calibration, Histogram};
 use crate::link::{ByteLink, StreamBus};
 use crate::lockstep;
@@ -37,11 +37,7 @@ fn serve<L: ByteLink>(
     painted: Painted,
 ) -> bool {
     let mut bus = StreamBus::new(link);
-    let Booted {
-        mut node,
-        timing,
-        period_us,
-    } = match boot::configure(&mut bus) {
+    let Booted { mut node, pace } = match boot::configure(&mut bus) {
         Ok(booted) => booted,
         Err(error) => {
             defmt::error!("boot: {}", error);
@@ -50,16 +46,14 @@ fn serve<L: ByteLink>(
     };
     let mut costs = Histogram::new();
     let mut timer_periods = 0;
-    let ended = match (timing, realtime::reload(period_us)) {
-        (Timing::Lockstep, _) => lockstep::run(&mut node, &mut bus, &calibration, &mut costs),
-        (Timing::Realtime, Some(reload)) => {
+    let ended = match pace {
+        Pace::Lockstep => lockstep::run(&mut node, &mut bus, &calibration, &mut costs),
+        Pace::Realtime { reload } => {
             let run = realtime::run(&mut node, &mut bus, systick, reload);
             defmt::info!("real time: {}", run);
             timer_periods = run.periods;
             run.ended
         }
-        // Refused at boot.
-        (Timing::Realtime, None) => lockstep::Ended::Closed,
     };
     let stream = bus.stats();
     let report = RunReport {
