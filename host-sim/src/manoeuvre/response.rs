@@ -267,6 +267,17 @@ mod tests {
         assert_eq!(step_response(&t, &flat, 21.0, 0.0, 10.0, 0.02, 5.0), None);
     }
 
+    #[test]
+    fn a_sample_on_the_bands_edge_is_inside_and_one_outside_only_first_settles_next() {
+        // Step 0 → 16 with a 25 % band (4): 20 is on its edge, inside; settled at once.
+        let t = [0.0, 1.0, 2.0];
+        let r = step_response(&t, &[20.0, 16.0, 16.0], 0.0, 0.0, 16.0, 0.25, 1.0);
+        assert_eq!(r.and_then(|r| r.settling_time), Some(0.0));
+        // Only the first sample outside the band: settled at the second, 1 s after the step.
+        let r = step_response(&t, &[0.0, 16.0, 16.0], 0.0, 0.0, 16.0, 0.25, 1.0);
+        assert_eq!(r.and_then(|r| r.settling_time), Some(1.0));
+    }
+
     fn record(time: f64, north: f64, east: f64, heading: f64) -> Record {
         Record {
             time,
