@@ -286,4 +286,79 @@ mod tests {
             );
         }
     }
+
+    /// Straight north at 1.5 m/s until 10 s, then an exact circle of R = 8 m to starboard at
+    /// U = 1.2 m/s with a drift angle of 4° (v = −U sin β), every 0.01 s to 120 s.
+    fn circle_records() -> Vec<Record> {
+        let (radius, speed, beta) = (8.0, 1.2, 4f64.to_radians());
+        (0..12_000u32)
+            .map(|k| {
+                let t = f64::from(k) * 0.01;
+                let mut r = Record {
+                    tick: k,
+                    time: t,
+                    ..Record::default()
+                };
+                if t < 10.0 {
+                    r.position = [1.5 * t, 0.0, 10.0];
+                    r.relative = [1.5, 0.0, 0.0];
+                } else {
+                    let a = speed / radius * (t - 10.0);
+                    r.position = [15.0 + radius * a.sin(), radius * (1.0 - a.cos()), 10.0];
+                    r.euler[2] = a;
+                    r.relative = [speed * beta.cos(), -speed * beta.sin(), 0.0];
+                    r.velocity[5] = speed / radius;
+                }
+                r
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_exact_circle_gives_its_radius_rate_drift_speed_loss_advance_and_transfer() {
+        // r = U/R = 0.15 rad/s, speed loss 1 − 1.2/1.5 = 20 %. After 90° of turn the vehicle
+        // is R ahead of the turn start and R across; at 180°, 2R across (sampled every 0.01
+        // s: within U·0.01 s).
+        let circle = TurningCircle {
+            start: 10.0,
+            surfaces: Surfaces::Axes(VirtualAxes::default()),
+            steady_from: 60.0,
+        };
+        let mut s = Figures::default();
+        circle.figures(&mut s, &circle_records());
+        assert!(s.warnings.is_empty(), "{s:?}");
+        let close = |key: &str, want: f64, tolerance: f64| {
+            let v = value(&s, key).unwrap_or(f64::NAN);
+            assert!((v - want).abs() < tolerance, "{key}: {v}, not {want}");
+        };
+        close("approach_speed_m_s", 1.5, 1e-12);
+        close("steady_radius_m", 8.0, 1e-6);
+        close("steady_yaw_rate_deg_s", 0.15f64.to_degrees(), 1e-9);
+        close("drift_angle_deg", 4.0, 1e-9);
+        close("steady_speed_m_s", 1.2, 1e-9);
+        close("speed_loss_percent", 20.0, 1e-9);
+        close("advance_m", 8.0, 0.02);
+        close("transfer_m", 8.0, 0.02);
+        close("tactical_diameter_m", 16.0, 0.02);
+    }
+
+    #[test]
+    fn the_steady_turn_is_read_from_halfway_unless_given_and_the_surfaces_are_the_files() {
+        let circle = |table: &str| match super::super::load(table) {
+            Ok(super::super::Manoeuvre::TurningCircle(c)) => c,
+            other => panic!("{other:?}"),
+        };
+        // A 20 s run, the rudder at 4 s: halfway from 4 s to 20 s is 12 s.
+        let halfway = circle("kind = \"turning_circle\"\nstart = 4.0\nrudder_deg = 5.0");
+        assert!((halfway.steady_from - 12.0).abs() < 1e-12, "{halfway:?}");
+        assert_eq!(
+            halfway.surfaces,
+            Surfaces::Axes(VirtualAxes {
+                yaw: super::super::f32_of(5f64.to_radians()),
+                ..VirtualAxes::default()
+            })
+        );
+        let given = circle("kind = \"turning_circle\"\nrudder_deg = 5.0\nsteady_from = 7.5");
+        assert!((given.steady_from - 7.5).abs() < 1e-12, "{given:?}");
+    }
 }
