@@ -287,10 +287,14 @@ mod tests {
         }
     }
 
-    /// Straight north at 1.5 m/s until 10 s, then an exact circle of R = 8 m to starboard at
-    /// U = 1.2 m/s with a drift angle of 4° (v = −U sin β), every 0.01 s to 120 s.
+    /// Straight at 1.5 m/s on heading 0.5 rad until 10 s, then an exact circle of R = 8 m to
+    /// starboard at U = 1.2 m/s with a drift angle of 4° (v = −U sin β), every 0.01 s to
+    /// 120 s. (Off north, so that both axes of the track figures count.)
     fn circle_records() -> Vec<Record> {
-        let (radius, speed, beta) = (8.0, 1.2, 4f64.to_radians());
+        let (radius, speed, beta, psi0) = (8.0, 1.2, 4f64.to_radians(), 0.5f64);
+        let (c, s) = (psi0.cos(), psi0.sin());
+        // From the start of the turn: x ahead along ψ0, y to starboard.
+        let place = |x: f64, y: f64| [x * c - y * s, x * s + y * c, 10.0];
         (0..12_000u32)
             .map(|k| {
                 let t = f64::from(k) * 0.01;
@@ -300,12 +304,13 @@ mod tests {
                     ..Record::default()
                 };
                 if t < 10.0 {
-                    r.position = [1.5 * t, 0.0, 10.0];
+                    r.position = place(1.5 * (t - 10.0), 0.0);
+                    r.euler[2] = psi0;
                     r.relative = [1.5, 0.0, 0.0];
                 } else {
                     let a = speed / radius * (t - 10.0);
-                    r.position = [15.0 + radius * a.sin(), radius * (1.0 - a.cos()), 10.0];
-                    r.euler[2] = a;
+                    r.position = place(radius * a.sin(), radius * (1.0 - a.cos()));
+                    r.euler[2] = auv_core::math::wrap_pi_f64(psi0 + a);
                     r.relative = [speed * beta.cos(), -speed * beta.sin(), 0.0];
                     r.velocity[5] = speed / radius;
                 }
