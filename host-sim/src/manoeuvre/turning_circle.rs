@@ -289,12 +289,13 @@ mod tests {
 
     /// Straight at 1.5 m/s on heading 0.5 rad until 10 s, then an exact circle of R = 8 m to
     /// starboard at U = 1.2 m/s with a drift angle of 4° (v = −U sin β), every 0.01 s to
-    /// 120 s. (Off north, so that both axes of the track figures count.)
+    /// 120 s. (Off north and off the origin, so that every term of the track figures counts.)
     fn circle_records() -> Vec<Record> {
         let (radius, speed, beta, psi0) = (8.0, 1.2, 4f64.to_radians(), 0.5f64);
         let (c, s) = (psi0.cos(), psi0.sin());
-        // From the start of the turn: x ahead along ψ0, y to starboard.
-        let place = |x: f64, y: f64| [x * c - y * s, x * s + y * c, 10.0];
+        // From the start of the turn (at north 100 m, east −50 m): x ahead along ψ0, y to
+        // starboard.
+        let place = |x: f64, y: f64| [100.0 + x * c - y * s, -50.0 + x * s + y * c, 10.0];
         (0..12_000u32)
             .map(|k| {
                 let t = f64::from(k) * 0.01;
