@@ -200,4 +200,52 @@ mod tests {
         assert_eq!(summary.get("settling_time_s"), None);
         assert_eq!(summary.get("unknown"), None);
     }
+
+    #[test]
+    fn the_run_warnings_say_what_a_reader_should_know_and_only_then() {
+        use crate::record::{Mark, Record};
+        let scenario =
+            crate::manoeuvre::test_scenario("kind = \"depth_keeping\"").expect("a scenario");
+        let record = |depth: f64, faults: u16| Record {
+            time: 10.0,
+            position: [0.0, 0.0, depth],
+            faults,
+            setpoint: Some(protocol::Setpoint {
+                heading: 0.0,
+                depth: 10.0,
+                speed: 1.5,
+            }),
+            ..Record::default()
+        };
+        let armed = Mark {
+            tick: 3,
+            time: 0.03,
+            kind: MarkKind::Armed,
+        };
+        // Armed, every tick kept, no fault, at the surface (depth 0, not above it): nothing.
+        let quiet = RunOutput {
+            records: vec![record(0.0, 0)],
+            stride: 1,
+            marks: vec![armed],
+            ..RunOutput::default()
+        };
+        let warnings = summarize(&scenario, &quiet).warnings;
+        assert!(warnings.is_empty(), "{warnings:?}");
+        // Never armed, one tick in 2 kept, a fault latched, 0.5 m above the surface.
+        let loud = RunOutput {
+            records: vec![record(-0.5, 0x0004)],
+            stride: 2,
+            marks: Vec::new(),
+            ..RunOutput::default()
+        };
+        let warnings = summarize(&scenario, &loud).warnings;
+        let has = |text: &str| warnings.iter().any(|w| w.contains(text));
+        assert!(has("read from one tick in 2"), "{warnings:?}");
+        assert!(has("faults latched at the end: 0x0004"), "{warnings:?}");
+        assert!(
+            has("broke the surface (least depth -0.50 m)"),
+            "{warnings:?}"
+        );
+        assert!(has("the flight computer never armed"), "{warnings:?}");
+    }
 }

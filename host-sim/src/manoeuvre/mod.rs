@@ -344,6 +344,12 @@ impl Context<'_> {
 /// The checked manoeuvre of a 20 s REMUS 100 scenario whose `[manoeuvre]` table is `table`.
 #[cfg(test)]
 fn load(table: &str) -> Result<Manoeuvre, FileError> {
+    test_scenario(table).map(|s| s.manoeuvre)
+}
+
+/// A 20 s REMUS 100 scenario whose `[manoeuvre]` table is `table`.
+#[cfg(test)]
+pub(crate) fn test_scenario(table: &str) -> Result<crate::scenario::Scenario, FileError> {
     let text = format!(
         r#"
 name = "test"
@@ -366,7 +372,7 @@ rpm = "trim"
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join("manoeuvre_for_test.toml");
-    crate::scenario::Scenario::from_toml_str(&text, &path).map(|s| s.manoeuvre)
+    crate::scenario::Scenario::from_toml_str(&text, &path)
 }
 
 /// The preset's (rudder limit, rudder rate) of the virtual yaw axis, rad and rad/s.

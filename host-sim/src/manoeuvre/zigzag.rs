@@ -252,4 +252,104 @@ mod tests {
             [None, Some(0.2), None, Some(-0.2)]
         );
     }
+
+    /// Records every 1 s to 60 s: heading 1.0 rad, then from the start at 10 s a heading
+    /// change (first turn positive: a port turn, the heading falling) through `knots`
+    /// (time, change), linear in between, held after the last.
+    fn records(knots: &[(f64, f64)]) -> Vec<Record> {
+        let change = |t: f64| {
+            let mut c = 0.0;
+            for pair in knots.windows(2) {
+                if let [(t0, c0), (t1, c1)] = pair {
+                    if t >= *t0 && t <= *t1 {
+                        c = c0 + (c1 - c0) * (t - t0) / (t1 - t0);
+                    } else if t > *t1 {
+                        c = *c1;
+                    }
+                }
+            }
+            c
+        };
+        (0..=60u32)
+            .map(|k| {
+                let t = f64::from(k);
+                Record {
+                    time: t,
+                    euler: [0.0, 0.0, 1.0 - change(t)],
+                    ..Record::default()
+                }
+            })
+            .collect()
+    }
+
+    fn marks(executes: &[f64]) -> Vec<Mark> {
+        let start = Mark {
+            tick: 1000,
+            time: 10.0,
+            kind: MarkKind::Start { rudder: Some(0.35) },
+        };
+        let executes = executes.iter().map(|&time| Mark {
+            tick: 0,
+            time,
+            kind: MarkKind::Execute { rudder: 0.0 },
+        });
+        std::iter::once(start).chain(executes).collect()
+    }
+
+    fn value(s: &Figures, key: &str) -> Option<f64> {
+        s.figures
+            .iter()
+            .find(|f| f.key == key)
+            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
+            .value
+    }
+
+    const ZIGZAG: ZigZag = ZigZag {
+        start: 10.0,
+        rudder: 0.35,
+        heading_change: 0.35,
+    };
+
+    #[test]
+    fn the_overshoots_are_the_heading_beyond_the_trigger_after_each_execute() {
+        // 20/20: executes at 17 s (change 0.35), 30 s (−0.35) and 43 s; the change peaks at
+        // 0.45 (20 s) and −0.5 (33 s): overshoots 0.1 and 0.15 rad; period 43 − 17 = 26 s.
+        let knots = [
+            (10.0, 0.0),
+            (17.0, 0.35),
+            (20.0, 0.45),
+            (30.0, -0.35),
+            (33.0, -0.5),
+            (43.0, 0.35),
+            (46.0, 0.4),
+            (60.0, 0.0),
+        ];
+        let mut s = Figures::default();
+        ZIGZAG.figures(&mut s, &records(&knots), &marks(&[17.0, 30.0, 43.0]));
+        let close = |key: &str, want: f64| {
+            let v = value(&s, key).unwrap_or(f64::NAN);
+            assert!((v - want).abs() < 1e-9, "{key}: {v}, not {want}");
+        };
+        close("time_to_first_execute_s", 7.0);
+        close("first_overshoot_deg", 0.1f64.to_degrees());
+        close("second_overshoot_deg", 0.15f64.to_degrees());
+        close("period_s", 26.0);
+        close("executes", 3.0);
+        assert!(s.warnings.is_empty(), "{s:?}");
+    }
+
+    #[test]
+    fn with_two_executes_the_second_overshoot_runs_to_the_last_record_and_is_warned_of() {
+        // The change falls on to −0.6 at the last record (60 s): second overshoot 0.25 rad.
+        let knots = [(10.0, 0.0), (17.0, 0.35), (20.0, 0.45), (60.0, -0.6)];
+        let mut s = Figures::default();
+        ZIGZAG.figures(&mut s, &records(&knots), &marks(&[17.0, 30.0]));
+        let second = value(&s, "second_overshoot_deg").unwrap_or(f64::NAN);
+        assert!((second - 0.25f64.to_degrees()).abs() < 1e-9, "{second}");
+        assert_eq!(value(&s, "period_s"), None);
+        assert_eq!(
+            s.warnings,
+            ["only 2 rudder executes: the run ends before a full zig-zag period"]
+        );
+    }
 }
