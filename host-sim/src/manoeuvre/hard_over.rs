@@ -106,7 +106,7 @@ impl HardOver {
         p.ordered = if (p.target - p.ordered).abs() <= step {
             p.target
         } else {
-            p.ordered + step * (p.target - p.ordered).signum()
+            p.ordered + step.copysign(p.target - p.ordered)
         };
         if before.to_bits() != p.ordered.to_bits() {
             orders.rudder(p.ordered);
