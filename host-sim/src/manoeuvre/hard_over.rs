@@ -158,6 +158,7 @@ impl HardOver {
 #[cfg(test)]
 mod tests {
     use super::super::Surfaces;
+    use super::super::value;
     use super::*;
     use crate::link::OperatorCommand;
     use protocol::VirtualAxes;
@@ -327,14 +328,6 @@ mod tests {
             });
         }
         marks
-    }
-
-    fn value(s: &Figures, key: &str) -> Option<f64> {
-        s.figures
-            .iter()
-            .find(|f| f.key == key)
-            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
-            .value
     }
 
     #[test]

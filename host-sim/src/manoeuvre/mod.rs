@@ -375,6 +375,17 @@ rpm = "trim"
     crate::scenario::Scenario::from_toml_str(&text, &path)
 }
 
+/// The value of figure `key` in `s` (`None`: undetermined); panics when there is no such
+/// figure (tests' helper).
+#[cfg(test)]
+fn value(s: &Figures, key: &str) -> Option<f64> {
+    s.figures
+        .iter()
+        .find(|f| f.key == key)
+        .unwrap_or_else(|| panic!("no {key} in {s:?}"))
+        .value
+}
+
 /// The preset's (rudder limit, rudder rate) of the virtual yaw axis, rad and rad/s.
 #[cfg(test)]
 fn remus_rudder() -> (f64, f64) {

@@ -229,6 +229,7 @@ pub(super) fn figures(s: &mut Figures, marks: &[Mark]) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::value;
     use super::*;
     use crate::link::OperatorCommand;
     use protocol::VirtualAxes;
@@ -398,14 +399,6 @@ mod tests {
                 steady,
             },
         }
-    }
-
-    fn value(s: &Figures, key: &str) -> Option<f64> {
-        s.figures
-            .iter()
-            .find(|f| f.key == key)
-            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
-            .value
     }
 
     #[test]

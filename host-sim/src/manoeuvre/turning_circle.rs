@@ -189,17 +189,10 @@ fn tactical(records: &[Record], start: f64) -> (Option<f64>, Option<f64>, Option
 
 #[cfg(test)]
 mod tests {
+    use super::super::value;
     use super::*;
     use crate::link::OperatorCommand;
     use protocol::VirtualAxes;
-
-    fn value(s: &Figures, key: &str) -> Option<f64> {
-        s.figures
-            .iter()
-            .find(|f| f.key == key)
-            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
-            .value
-    }
 
     #[test]
     fn the_approach_speed_is_the_mean_of_the_two_seconds_before_the_start() {

@@ -152,6 +152,7 @@ impl ZigZag {
 
 #[cfg(test)]
 mod tests {
+    use super::super::value;
     use super::super::{Surfaces, f32_of};
     use super::*;
     use crate::link::OperatorCommand;
@@ -294,14 +295,6 @@ mod tests {
             kind: MarkKind::Execute { rudder: 0.0 },
         });
         std::iter::once(start).chain(executes).collect()
-    }
-
-    fn value(s: &Figures, key: &str) -> Option<f64> {
-        s.figures
-            .iter()
-            .find(|f| f.key == key)
-            .unwrap_or_else(|| panic!("no {key} in {s:?}"))
-            .value
     }
 
     const ZIGZAG: ZigZag = ZigZag {
