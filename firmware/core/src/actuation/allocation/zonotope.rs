@@ -222,12 +222,7 @@ mod tests {
         // Cruciform, Δ = 0.35: from pitch 0.1 along pitch (length 3) the planes' limit is
         // 0.25 ahead and 0.45 behind: s = 0.25/3 and 0.45/3; a move too short to get there
         // is not stopped (s = 1).
-        let limits = SurfaceLimits::new(Radians::new(0.35), RadiansPerSecond::new(1.0)).unwrap();
-        let tail = TailGeometry::cruciform(limits, 50.0);
-        let zonotope = Zonotope::tail(
-            &geometry::effectiveness(&tail),
-            &geometry::max_deflections(&tail),
-        );
+        let zonotope = cruciform();
         let from = axes(0.0, 0.1, 0.0);
         let cases = [(3.0, 0.25 / 3.0), (-3.0, 0.45 / 3.0), (0.2, 1.0)];
         for (pitch, expected) in cases {
